@@ -1,0 +1,34 @@
+//! Running validated parameters in the core, with no Python object in sight (so it runs
+//! with the GIL released and on rayon's threads).
+
+use gripcore::closed_loop::{ClosedLoop, Outcome};
+use gripcore::control::critic::Critic;
+use gripcore::control::exact::Exact;
+use gripcore::control::pd::Pd;
+use gripcore::control::pid::Pid;
+use gripcore::control::{Controller, ControllerKind};
+use gripcore::log::Log;
+use gripcore::Params;
+
+/// A finished (or stopped) run: its log and how it ended.
+pub struct Run {
+    pub log: Log,
+    pub outcome: Outcome,
+}
+
+fn run_with<C: Controller>(p: &Params, controller: C, keep_going: impl FnMut() -> bool) -> Run {
+    let mut log = Log::with_capacity(p.sim().log_len());
+    let mut sim = ClosedLoop::new(p, controller);
+    let outcome = sim.run(&mut log, keep_going);
+    Run { log, outcome }
+}
+
+/// Run the configured controller.
+pub fn run(p: &Params, keep_going: impl FnMut() -> bool) -> Run {
+    match p.controller().kind {
+        ControllerKind::Pd => run_with(p, Pd::new(p), keep_going),
+        ControllerKind::Pid => run_with(p, Pid::new(p), keep_going),
+        ControllerKind::Exact => run_with(p, Exact::new(p), keep_going),
+        ControllerKind::Critic => run_with(p, Critic::new(p), keep_going),
+    }
+}

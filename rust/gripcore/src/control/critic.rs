@@ -1,0 +1,249 @@
+//! The adaptive critic NN controller (3.20)-(3.29), the paper's controller.
+//!
+//! ```text
+//! h     = [v, v_d, e', z_hat]                       (24)
+//! f_hat = W^T phi(h)                                (3.21)
+//! hbar  = B h
+//! R     = P sigma(r) + rho                          (3.20)
+//! s     = M^-1 sigma'(hbar) P R + r
+//! v     = -K s / (|s| + eps)                        (3.28)
+//! tau   = -f_hat - Kv r + v + tau_f                 (3.24)
+//! W'    = Gamma phi(h) (r + sigma'(hbar) M^-1 P R)^T - kappa Gamma W     (3.26)
+//! rho'  = -P sigma'(hbar) M^-1 Kv r                 (3.29)
+//! ```
+
+use super::observer::LugreObserver;
+use super::{Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
+use crate::integrate::State;
+use crate::params::Params;
+use crate::Vector6;
+use nalgebra::{SMatrix, SVector};
+
+/// Width of the NN input `h = [v, v_d, e', z_hat]`.
+pub const INPUTS: usize = 24;
+
+/// NN input vector `h`.
+pub type Input = SVector<f64, INPUTS>;
+/// Action NN weights `W` (24 x 6).
+pub type Weights = SMatrix<f64, INPUTS, 6>;
+/// The critic's design matrix `B` (6 x 24), `hbar = B h`.
+pub type DesignMatrix = SMatrix<f64, 6, INPUTS>;
+
+/// The basis `phi` of the action NN (3.21).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Basis {
+    /// `phi(h) = h`: `f(h)` is nearly linear in `h` (`M Lambda e'`, `fv v`, `sigma0 z`).
+    Identity,
+    /// `phi(h) = tanh(h)`.
+    Tanh,
+    /// `phi(h) = 1 / (1 + exp(-h))`.
+    Sigmoid,
+}
+
+impl Basis {
+    /// `phi(h)`.
+    #[inline]
+    pub fn apply(self, h: &Input) -> Input {
+        match self {
+            Basis::Identity => *h,
+            Basis::Tanh => h.map(libm::tanh),
+            Basis::Sigmoid => h.map(logistic),
+        }
+    }
+}
+
+/// Where the NN's `z` input comes from (erratum E8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ZSource {
+    /// The plant's true `z`, as the paper's simulation has it.
+    True,
+    /// The LuGre observer's estimate with the controller's nominal friction.
+    Observer,
+    /// Zero: the NN gets no friction state.
+    Zero,
+}
+
+/// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
+#[inline]
+pub fn logistic(x: f64) -> f64 {
+    1.0 / (1.0 + libm::exp(-x))
+}
+
+/// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.
+#[inline]
+pub fn logistic_slope(x: f64) -> f64 {
+    let s = logistic(x);
+    s * (1.0 - s)
+}
+
+/// The default `B`: `hbar = v`, each axis's own velocity, so `sigma'(hbar)` is near its
+/// peak of 1/4 at the task's speeds. The paper gives no `B`.
+pub fn default_design_matrix() -> DesignMatrix {
+    let mut b = DesignMatrix::zeros();
+    b.fixed_view_mut::<6, 6>(0, 0).fill_with_identity();
+    b
+}
+
+/// Critic parameters (validated).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CriticParams {
+    /// Learning rate `Gamma` (scalar multiple of identity).
+    pub gamma: f64,
+    /// Critic gain `P` (diagonal).
+    pub p: Vector6,
+    /// Design matrix `B`.
+    pub b: DesignMatrix,
+    /// Robust gain `K` (diagonal).
+    pub k: Vector6,
+    /// Boundary layer `eps` of the robust term, m/s (E6; 0 is the printed law).
+    pub eps: f64,
+    /// Leakage `kappa` of the weight update (paper: 1).
+    pub kappa: f64,
+    /// Basis `phi`.
+    pub basis: Basis,
+    /// Source of `z` in `h`.
+    pub z_source: ZSource,
+    /// Observer used when `z_source` is `Observer`.
+    pub observer: LugreObserver,
+}
+
+/// The critic controller's state: weights `W`, auxiliary critic signal `rho`, and the
+/// observer's `z_hat`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CriticState {
+    /// Action NN weights `W`.
+    pub w: Weights,
+    /// Auxiliary critic signal `rho` (3.29).
+    pub rho: Vector6,
+    /// Observer estimate of `z`.
+    pub z_hat: Vector6,
+}
+
+impl State for CriticState {
+    #[inline]
+    fn axpy(&self, a: f64, d: &Self) -> Self {
+        CriticState {
+            w: self.w.axpy(a, &d.w),
+            rho: self.rho.axpy(a, &d.rho),
+            z_hat: self.z_hat.axpy(a, &d.z_hat),
+        }
+    }
+    fn first_non_finite(&self) -> Option<usize> {
+        // Report the axis: the column of W, or the index of rho / z_hat.
+        let w_axis = self
+            .w
+            .iter()
+            .position(|x| !x.is_finite())
+            .map(|i| i / INPUTS);
+        w_axis
+            .or(self.rho.first_non_finite())
+            .or(self.z_hat.first_non_finite())
+    }
+}
+
+/// The adaptive critic NN hybrid position/force controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Critic {
+    /// `Kv`, `Lambda`.
+    pub gains: PositionGains,
+    /// `M^-1` per axis.
+    pub inv_mass: Vector6,
+    /// The force loop.
+    pub force: ForceLoop,
+    /// NN, critic and robust-term parameters.
+    pub params: CriticParams,
+}
+
+impl Critic {
+    /// From validated parameters.
+    pub fn new(p: &Params) -> Self {
+        let c = p.controller();
+        Critic {
+            gains: c.gains,
+            inv_mass: p.plant().mass.map(|m| 1.0 / m),
+            force: p.force_loop(),
+            params: c.critic,
+        }
+    }
+
+    /// The robust term (3.28) with boundary layer: `-K s / (|s| + eps)`, and 0 at `s = 0`.
+    #[inline]
+    fn robust(&self, s: &Vector6) -> Vector6 {
+        let norm = s.norm();
+        let denom = norm + self.params.eps;
+        if denom > 0.0 {
+            -self.params.k.component_mul(s) / denom
+        } else {
+            Vector6::zeros()
+        }
+    }
+}
+
+impl Controller for Critic {
+    type State = CriticState;
+
+    fn initial_state(&self) -> CriticState {
+        CriticState {
+            w: Weights::zeros(),
+            rho: Vector6::zeros(),
+            z_hat: Vector6::zeros(),
+        }
+    }
+
+    #[inline]
+    fn evaluate(
+        &self,
+        x: &CriticState,
+        m: &Measurement,
+        truth: &Truth,
+        sp: &Setpoint,
+    ) -> (Command, CriticState) {
+        let cp = &self.params;
+        let err = self.gains.errors(m, sp);
+        let z_hat = match cp.z_source {
+            ZSource::True => truth.z,
+            ZSource::Observer => x.z_hat,
+            ZSource::Zero => Vector6::zeros(),
+        };
+        let mut h = Input::zeros();
+        h.fixed_rows_mut::<6>(0).copy_from(&m.v);
+        h.fixed_rows_mut::<6>(6).copy_from(&sp.desired.v);
+        h.fixed_rows_mut::<6>(12).copy_from(&err.e_dot);
+        h.fixed_rows_mut::<6>(18).copy_from(&z_hat);
+        let phi = cp.basis.apply(&h);
+        let f_hat = x.w.tr_mul(&phi); // (3.21)
+        let slope = (cp.b * h).map(logistic_slope); // sigma'(hbar)
+        let critic = cp.p.component_mul(&err.r.map(logistic)) + x.rho; // R (3.20)
+        let critic_term = slope
+            .component_mul(&self.inv_mass)
+            .component_mul(&cp.p)
+            .component_mul(&critic);
+        let s = critic_term + err.r;
+        let robust = self.robust(&s); // (3.28)
+        let force = self.force.torque(&m.lambda, &sp.lambda_d);
+        let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat); // (3.24)
+        let w_dot = (phi * s.transpose() - x.w * cp.kappa) * cp.gamma; // (3.26)
+        let rho_dot = -cp
+            .p
+            .component_mul(&slope)
+            .component_mul(&self.inv_mass)
+            .component_mul(&self.gains.kv)
+            .component_mul(&err.r); // (3.29)
+        let z_hat_dot = match cp.z_source {
+            ZSource::Observer => cp.observer.rate(&m.v, &x.z_hat),
+            _ => Vector6::zeros(),
+        };
+        (
+            cmd,
+            CriticState {
+                w: w_dot,
+                rho: rho_dot,
+                z_hat: z_hat_dot,
+            },
+        )
+    }
+
+    fn weights_norm(&self, x: &CriticState) -> f64 {
+        x.w.norm()
+    }
+}

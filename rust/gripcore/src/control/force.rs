@@ -1,0 +1,82 @@
+//! The force loop of (3.24) / (3.49): `tau_f = lambda_d + Kf (lambda_d - lambda)`, gated.
+
+use crate::Vector6;
+
+/// When the force loop acts on an axis (erratum E7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceGate {
+    /// Only while the axis's force sensor reads contact (`lambda > 0`); the default.
+    Contact,
+    /// Always, as (3.24) is printed: before contact it pushes the finger off its path.
+    Always,
+    /// Never: the force loop is removed (the paper's Case 1, object contact).
+    Off,
+}
+
+/// Proportional force loop with its gate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceLoop {
+    /// Force gain `Kf` per axis.
+    pub kf: Vector6,
+    /// Gate.
+    pub gate: ForceGate,
+}
+
+impl ForceLoop {
+    /// 1 where the loop acts on the axis, 0 where it does not.
+    #[inline]
+    pub fn active(&self, lambda: &Vector6) -> Vector6 {
+        match self.gate {
+            ForceGate::Always => Vector6::repeat(1.0),
+            ForceGate::Off => Vector6::zeros(),
+            ForceGate::Contact => lambda.map(|l| if l > 0.0 { 1.0 } else { 0.0 }),
+        }
+    }
+
+    /// Force error `lambda_e = lambda_d - lambda`.
+    #[inline]
+    pub fn error(lambda: &Vector6, lambda_d: &Vector6) -> Vector6 {
+        lambda_d - lambda
+    }
+
+    /// `tau_f = gate * (lambda_d + Kf lambda_e)`, N.
+    #[inline]
+    pub fn torque(&self, lambda: &Vector6, lambda_d: &Vector6) -> Vector6 {
+        let lambda_e = Self::error(lambda, lambda_d);
+        (lambda_d + self.kf.component_mul(&lambda_e)).component_mul(&self.active(lambda))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gate_decides_where_the_force_loop_acts() {
+        let ld = Vector6::repeat(0.5);
+        let lambda = Vector6::from_column_slice(&[0.0, 0.2, 0.0, 0.5, 1.0, 0.0]);
+        let kf = Vector6::repeat(64.0);
+        let on_contact = ForceLoop {
+            kf,
+            gate: ForceGate::Contact,
+        }
+        .torque(&lambda, &ld);
+        let always = ForceLoop {
+            kf,
+            gate: ForceGate::Always,
+        }
+        .torque(&lambda, &ld);
+        let off = ForceLoop {
+            kf,
+            gate: ForceGate::Off,
+        }
+        .torque(&lambda, &ld);
+        for i in 0..6 {
+            let full = 0.5 + 64.0 * (0.5 - lambda[i]);
+            assert!((always[i] - full).abs() < 1e-12);
+            let want = if lambda[i] > 0.0 { full } else { 0.0 };
+            assert!((on_contact[i] - want).abs() < 1e-12);
+        }
+        assert_eq!(off, Vector6::zeros());
+    }
+}

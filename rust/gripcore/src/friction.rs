@@ -1,0 +1,197 @@
+//! LuGre friction per axis: (3.2), (3.3) with the errata E2 (sign) and E3 (velocity in the
+//! Stribeck exponent).
+
+use crate::Vector6;
+
+/// Which sign the bristle term takes in the dynamics (erratum E2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrictionSign {
+    /// Standard LuGre (Canudas de Wit et al., 1995): `F = sigma0 z + sigma1 z' + fv v`
+    /// opposes the motion.
+    Standard,
+    /// As printed in (3.2) and (3.5): `+(sigma0 - sigma1 |v| / g) z` enters the dynamics,
+    /// pushing along the motion.
+    AsPrinted,
+}
+
+/// LuGre parameters of one axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LugreAxis {
+    /// Bristle stiffness `sigma0`, N/m.
+    pub sigma0: f64,
+    /// Bristle damping `sigma1`, N s/m.
+    pub sigma1: f64,
+    /// Viscous coefficient `fv`, N s/m.
+    pub fv: f64,
+    /// Coulomb level `fc`, N.
+    pub fc: f64,
+    /// Static (stiction) level `fs`, N.
+    pub fs: f64,
+    /// Stribeck velocity `vs`, m/s.
+    pub vs: f64,
+}
+
+impl LugreAxis {
+    /// `g(v) = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3), m.
+    #[inline]
+    pub fn g(&self, v: f64) -> f64 {
+        let x = v / self.vs;
+        (self.fc + (self.fs - self.fc) * libm::exp(-x * x)) / self.sigma0
+    }
+
+    /// The Stribeck curve, the steady-state friction at constant velocity:
+    /// `(fc + (fs - fc) exp(-(v/vs)^2)) sgn(v) + fv v`, N.
+    pub fn stribeck(&self, v: f64) -> f64 {
+        self.sigma0 * self.g(v) * signum0(v) + self.fv * v
+    }
+
+    /// Friction force and bristle rate at velocity `v` and bristle state `z`:
+    /// `z' = v - |v| z / g(v)` and `F = sigma0 z + sigma1 z' + fv v` (standard sign), or
+    /// as printed, `F = -(sigma0 - sigma1 |v| / g) z + (sigma1 + fv) v` (3.2).
+    #[inline]
+    pub fn eval(&self, v: f64, z: f64, sign: FrictionSign) -> (f64, f64) {
+        let rate = libm::fabs(v) / self.g(v);
+        let z_dot = v - rate * z;
+        let force = self.force(v, z, z_dot, rate, sign);
+        (force, z_dot)
+    }
+
+    /// Bristle rate `z' = v - |v| z / g(v)` (3.2), m/s.
+    #[inline]
+    pub fn bristle_rate(&self, v: f64, z: f64) -> f64 {
+        v - libm::fabs(v) / self.g(v) * z
+    }
+
+    #[inline]
+    fn force(&self, v: f64, z: f64, z_dot: f64, rate: f64, sign: FrictionSign) -> f64 {
+        match sign {
+            FrictionSign::Standard => self.sigma0 * z + self.sigma1 * z_dot + self.fv * v,
+            FrictionSign::AsPrinted => {
+                -(self.sigma0 - self.sigma1 * rate) * z + (self.sigma1 + self.fv) * v
+            }
+        }
+    }
+}
+
+/// `sgn(v)` with `sgn(0) = 0`.
+#[inline]
+pub(crate) fn signum0(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Friction of the six axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Friction {
+    /// No friction: `F = 0`, `z' = 0` (`friction.model = "none"`).
+    None,
+    /// LuGre on every axis.
+    Lugre {
+        /// Per-axis parameters.
+        axes: [LugreAxis; crate::AXES],
+        /// Sign convention (E2).
+        sign: FrictionSign,
+    },
+}
+
+impl Friction {
+    /// Friction force `F` (opposing motion in the standard convention) and bristle rate
+    /// `z'` of every axis.
+    #[inline]
+    pub fn eval(&self, v: &Vector6, z: &Vector6) -> (Vector6, Vector6) {
+        let mut force = Vector6::zeros();
+        let mut z_dot = Vector6::zeros();
+        if let Friction::Lugre { axes, sign } = self {
+            let outputs = force.iter_mut().zip(z_dot.iter_mut());
+            let inputs = axes.iter().zip(v.iter().zip(z.iter()));
+            for ((f, zd), (p, (&vi, &zi))) in outputs.zip(inputs) {
+                (*f, *zd) = p.eval(vi, zi, *sign);
+            }
+        }
+        (force, z_dot)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::rk4;
+
+    fn paper() -> LugreAxis {
+        LugreAxis {
+            sigma0: 0.1,
+            sigma1: 0.2,
+            fv: 2.1e-3,
+            fc: 0.17,
+            fs: 0.02,
+            vs: 0.08,
+        }
+    }
+
+    /// At constant velocity, z settles to g(v) sgn(v) and F to the Stribeck curve.
+    #[test]
+    fn constant_velocity_settles_to_stribeck_curve() {
+        for &p in &[paper(), LugreAxis { fs: 0.3, ..paper() }] {
+            for &v in &[-0.2, -0.05, -1e-3, 2e-3, 0.01, 0.08, 0.3] {
+                let mut z = 0.0;
+                let h = 1e-2 * p.g(v) / libm::fabs(v);
+                for _ in 0..4000 {
+                    z = rk4(&z, h, |_, z: &f64| p.eval(v, *z, FrictionSign::Standard).1);
+                }
+                let (force, z_dot) = p.eval(v, z, FrictionSign::Standard);
+                assert!(z_dot.abs() < 1e-12, "z' = {z_dot} at v = {v}");
+                let want = p.stribeck(v);
+                assert!(
+                    (force - want).abs() < 1e-9 * want.abs().max(1.0),
+                    "F={force} want {want} at v={v}"
+                );
+            }
+        }
+    }
+
+    /// |z| <= max g for all time when it starts inside that bound (the LuGre invariant).
+    #[test]
+    fn bristle_state_stays_inside_max_g() {
+        let p = LugreAxis { fs: 0.3, ..paper() };
+        let g_max = p.g(0.0).max(p.g(1e6));
+        let mut z = 0.9 * g_max;
+        let h = 1e-3;
+        let mut worst: f64 = 0.0;
+        for k in 0..200_000 {
+            let t = k as f64 * h;
+            // A velocity that sweeps both directions and through zero.
+            let v = |t: f64| 0.3 * libm::sin(3.0 * t) + 0.05 * libm::sin(17.0 * t);
+            z = rk4(&z, h, |c, z: &f64| {
+                p.eval(v(t + c), *z, FrictionSign::Standard).1
+            });
+            worst = worst.max(z.abs());
+        }
+        assert!(worst <= g_max * (1.0 + 1e-9), "max |z| = {worst} > {g_max}");
+    }
+
+    #[test]
+    fn as_printed_sign_flips_the_bristle_term_only() {
+        let p = paper();
+        let (v, z) = (0.03, 0.05);
+        let rate = v.abs() / p.g(v);
+        let (std_f, zd) = p.eval(v, z, FrictionSign::Standard);
+        let (pr_f, zd2) = p.eval(v, z, FrictionSign::AsPrinted);
+        assert_eq!(zd, zd2);
+        let bristle = (p.sigma0 - p.sigma1 * rate) * z;
+        let viscous = (p.sigma1 + p.fv) * v;
+        assert!((std_f - (bristle + viscous)).abs() < 1e-15);
+        assert!((pr_f - (-bristle + viscous)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn no_friction_is_zero() {
+        let (f, zd) = Friction::None.eval(&Vector6::repeat(1.0), &Vector6::repeat(1.0));
+        assert_eq!(f, Vector6::zeros());
+        assert_eq!(zd, Vector6::zeros());
+    }
+}

@@ -1,0 +1,169 @@
+//! Online metrics, updated at every step (not only at logged samples), allocation-free.
+
+use crate::Vector6;
+
+/// One instant as the metrics see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation<'a> {
+    /// Time, s.
+    pub t: f64,
+    /// Tracking error `e = q - q_d`, m.
+    pub e: &'a Vector6,
+    /// True contact force, N.
+    pub lambda: &'a Vector6,
+    /// Desired force, N.
+    pub lambda_d: &'a Vector6,
+    /// Penetration into the object, m.
+    pub penetration: &'a Vector6,
+    /// NN approximation error `f(h) - f_hat`, N.
+    pub nn_error: &'a Vector6,
+}
+
+/// The metrics of a run. Times are `inf` for events that never happened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// RMS of `e` over all steps and axes, m.
+    pub rms_tracking_error: f64,
+    /// Largest `|e|` over the run, m.
+    pub max_tracking_error: f64,
+    /// Largest `|e|` for `t >= 1 s`, m (the paper's "within about 1 s").
+    pub max_tracking_error_after_1s: f64,
+    /// Time after which `max |e|` stays within the settling band, s.
+    pub settling_time: f64,
+    /// The settling band: 2 % of the longest path, m.
+    pub settling_band: f64,
+    /// First time each axis's force sensor read contact, s (`inf`: never).
+    pub contact_time: Vector6,
+    /// Whether each axis ever made contact.
+    pub contact_made: [bool; crate::AXES],
+    /// `lambda_d - lambda` at the end, N.
+    pub final_force_error: Vector6,
+    /// Largest `lambda - lambda_d` over the run, clipped at 0, N.
+    pub force_overshoot: Vector6,
+    /// Largest penetration into the object over all axes, m.
+    pub max_penetration: f64,
+    /// RMS of `f(h) - f_hat` over all steps and axes, N.
+    pub rms_nn_error: f64,
+}
+
+/// Accumulates [`Metrics`] one observation at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricsAccumulator {
+    m: Metrics,
+    sum_e2: f64,
+    sum_nn2: f64,
+    count: u64,
+    settle_pending: bool,
+}
+
+impl MetricsAccumulator {
+    /// Fresh accumulator; `settling_band` is the tolerance on `max |e|`, m.
+    pub fn new(settling_band: f64) -> Self {
+        MetricsAccumulator {
+            m: Metrics {
+                rms_tracking_error: 0.0,
+                max_tracking_error: 0.0,
+                max_tracking_error_after_1s: 0.0,
+                settling_time: 0.0,
+                settling_band,
+                contact_time: Vector6::repeat(f64::INFINITY),
+                contact_made: [false; crate::AXES],
+                final_force_error: Vector6::zeros(),
+                force_overshoot: Vector6::zeros(),
+                max_penetration: 0.0,
+                rms_nn_error: 0.0,
+            },
+            sum_e2: 0.0,
+            sum_nn2: 0.0,
+            count: 0,
+            settle_pending: false,
+        }
+    }
+
+    /// Add one instant.
+    #[inline]
+    pub fn observe(&mut self, o: &Observation<'_>) {
+        let m = &mut self.m;
+        let e_max = o.e.amax();
+        self.sum_e2 += o.e.norm_squared();
+        self.sum_nn2 += o.nn_error.norm_squared();
+        self.count += 1;
+        m.max_tracking_error = m.max_tracking_error.max(e_max);
+        if o.t >= 1.0 {
+            m.max_tracking_error_after_1s = m.max_tracking_error_after_1s.max(e_max);
+        }
+        if self.settle_pending {
+            m.settling_time = o.t;
+        }
+        self.settle_pending = !(e_max <= m.settling_band);
+        for (i, &l) in o.lambda.iter().enumerate() {
+            if l > 0.0 {
+                if let (Some(made), Some(t)) =
+                    (m.contact_made.get_mut(i), m.contact_time.get_mut(i))
+                {
+                    if !*made {
+                        *made = true;
+                        *t = o.t;
+                    }
+                }
+            }
+        }
+        m.final_force_error = o.lambda_d - o.lambda;
+        m.force_overshoot = m
+            .force_overshoot
+            .zip_map(&(o.lambda - o.lambda_d), f64::max);
+        m.max_penetration = m.max_penetration.max(o.penetration.max());
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> Metrics {
+        let mut m = self.m;
+        let n = (self.count.max(1) * crate::AXES as u64) as f64;
+        m.rms_tracking_error = libm::sqrt(self.sum_e2 / n);
+        m.rms_nn_error = libm::sqrt(self.sum_nn2 / n);
+        if self.settle_pending {
+            m.settling_time = f64::INFINITY;
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_of_a_known_sequence() {
+        let mut acc = MetricsAccumulator::new(0.01);
+        let ld = Vector6::repeat(1.0);
+        let zero = Vector6::zeros();
+        for k in 0..=30 {
+            let t = k as f64 * 0.1;
+            let e = Vector6::repeat(if t < 1.55 { 0.1 } else { 0.001 });
+            let mut lambda = Vector6::zeros();
+            if t >= 2.0 {
+                lambda[2] = 1.5;
+            }
+            let pen = lambda / 300.0;
+            acc.observe(&Observation {
+                t,
+                e: &e,
+                lambda: &lambda,
+                lambda_d: &ld,
+                penetration: &pen,
+                nn_error: &zero,
+            });
+        }
+        let m = acc.metrics();
+        assert_eq!(m.max_tracking_error, 0.1);
+        assert_eq!(m.max_tracking_error_after_1s, 0.1);
+        assert!((m.settling_time - 1.6).abs() < 1e-12);
+        assert!(m.contact_made[2] && !m.contact_made[0]);
+        assert!((m.contact_time[2] - 2.0).abs() < 1e-12 && m.contact_time[0].is_infinite());
+        assert!((m.force_overshoot[2] - 0.5).abs() < 1e-12 && m.force_overshoot[0] == 0.0);
+        assert!((m.final_force_error[2] + 0.5).abs() < 1e-12 && m.final_force_error[0] == 1.0);
+        assert!((m.max_penetration - 0.005).abs() < 1e-15);
+        let want = ((16.0 * 0.01 + 15.0 * 1e-6) / 31.0_f64).sqrt();
+        assert!((m.rms_tracking_error - want).abs() < 1e-12);
+    }
+}

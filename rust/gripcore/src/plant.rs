@@ -1,0 +1,119 @@
+//! The six-axis gripper plant (3.1), (3.6): `M v' = tau - F - lambda - tau_d`, with LuGre
+//! friction `F` and bristle state `z`.
+
+use crate::contact::Contact;
+use crate::friction::Friction;
+use crate::integrate::State;
+use crate::Vector6;
+
+/// Which mass formula (3.7a) uses (erratum E1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MassFormula {
+    /// `M = J_G / gamma^2 + m`: the pinion's inertia reflected to the finger plus the
+    /// finger's own mass (70.7 kg with the paper's values).
+    Reflected,
+    /// `M = J_G / (gamma^2 + m)` as printed (6.1e-5 kg).
+    AsPrinted,
+}
+
+impl MassFormula {
+    /// The axis mass from (3.7a), kg.
+    pub fn mass(self, j_g: f64, m: f64, gamma: f64) -> f64 {
+        match self {
+            MassFormula::Reflected => j_g / (gamma * gamma) + m,
+            MassFormula::AsPrinted => j_g / (gamma * gamma + m),
+        }
+    }
+}
+
+/// Plant state per axis: position `q` (m), velocity `v` (m/s), bristle state `z` (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantState {
+    /// Finger positions, m.
+    pub q: Vector6,
+    /// Finger velocities, m/s.
+    pub v: Vector6,
+    /// LuGre bristle states, m.
+    pub z: Vector6,
+}
+
+impl PlantState {
+    /// At rest at `q`, bristles relaxed (the paper initialises `z` to zero).
+    pub fn at_rest(q: Vector6) -> Self {
+        PlantState {
+            q,
+            v: Vector6::zeros(),
+            z: Vector6::zeros(),
+        }
+    }
+}
+
+impl State for PlantState {
+    #[inline]
+    fn axpy(&self, a: f64, d: &Self) -> Self {
+        PlantState {
+            q: self.q.axpy(a, &d.q),
+            v: self.v.axpy(a, &d.v),
+            z: self.z.axpy(a, &d.z),
+        }
+    }
+    fn first_non_finite(&self) -> Option<usize> {
+        self.q
+            .first_non_finite()
+            .or(self.v.first_non_finite())
+            .or(self.z.first_non_finite())
+    }
+}
+
+/// The gripper: masses, friction and the contact with the object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plant {
+    /// Axis masses `M` (3.7a), kg.
+    pub mass: Vector6,
+    /// Friction of each axis.
+    pub friction: Friction,
+    /// Contact with the object.
+    pub contact: Contact,
+}
+
+/// What the plant's right-hand side computed on the way: the state derivative and the
+/// physical quantities a closed loop needs to log or to hand to an oracle controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantEval {
+    /// Contact force `lambda`, N.
+    pub lambda: Vector6,
+    /// Friction force `F`, N (opposes motion in the standard convention).
+    pub friction: Vector6,
+    /// Bristle rate `z'`, m/s.
+    pub z_dot: Vector6,
+}
+
+impl Plant {
+    /// Friction and contact at a state: everything of the right-hand side but the torque.
+    #[inline]
+    pub fn eval(&self, x: &PlantState) -> PlantEval {
+        let (friction, z_dot) = self.friction.eval(&x.v, &x.z);
+        PlantEval {
+            lambda: self.contact.force(&x.q),
+            friction,
+            z_dot,
+        }
+    }
+
+    /// State derivative (3.6): `q' = v`, `M v' = tau - F - lambda - tau_d`, `z'` from LuGre.
+    #[inline]
+    pub fn derivative(
+        &self,
+        x: &PlantState,
+        e: &PlantEval,
+        tau: &Vector6,
+        tau_d: &Vector6,
+    ) -> PlantState {
+        let accel = (tau - e.friction - e.lambda - tau_d).component_div(&self.mass);
+        PlantState {
+            q: x.v,
+            v: accel,
+            z: e.z_dot,
+        }
+    }
+}

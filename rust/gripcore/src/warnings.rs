@@ -1,0 +1,85 @@
+//! Inputs that are legal but suspicious: reported, never refused.
+
+use crate::control::ControllerKind;
+use crate::params::Params;
+use crate::Vector6;
+use core::fmt;
+
+/// A suspicious input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Warning {
+    /// `fs < fc` on an axis: the Stribeck curve has no stiction peak (erratum E4).
+    NoStictionPeak {
+        /// First axis where it holds.
+        axis: usize,
+    },
+    /// The integration step is large against the loop's fastest time constant.
+    StepTooLarge {
+        /// The plant's RK4 step, s.
+        step: f64,
+        /// The fastest time constant estimate, s.
+        time_constant: f64,
+    },
+    /// The reference starts inside the object (`start > contact.points`).
+    StartsInsideObject {
+        /// First axis where it does.
+        axis: usize,
+    },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Warning::NoStictionPeak { axis } => write!(
+                f,
+                "friction.fs < friction.fc on axis {axis} (and maybe others): the Stribeck curve has no stiction peak (the paper's values, erratum E4)"
+            ),
+            Warning::StepTooLarge { step, time_constant } => write!(
+                f,
+                "the RK4 step {step:e} s is large against the loop's fastest time constant, about {time_constant:e} s: the run may be inaccurate or diverge (the as-printed mass needs steps of about 1e-6 s)"
+            ),
+            Warning::StartsInsideObject { axis } => {
+                write!(f, "reference.start is inside the object on axis {axis}: start > contact.points")
+            }
+        }
+    }
+}
+
+/// The loop's fastest time constant, estimated per axis from its linearisation: the
+/// damping rate `(Kv + sigma1 + fv + K / eps) / M` and the contact stiffness frequency
+/// `sqrt((ks (1 + Kf) + Kv Lambda) / M)`.
+pub fn fastest_time_constant(p: &Params) -> f64 {
+    let c = p.config();
+    let k = &c.controller;
+    let robust = if k.kind == ControllerKind::Critic && k.eps > 0.0 {
+        k.K / k.eps
+    } else {
+        Vector6::zeros()
+    };
+    let damping = k.Kv + c.friction.sigma1 + c.friction.fv + robust;
+    let stiffness =
+        c.contact.ks.component_mul(&(k.Kf.add_scalar(1.0))) + k.Kv.component_mul(&k.Lambda);
+    let mass = p.plant().mass;
+    let rate = damping
+        .component_div(&mass)
+        .zip_map(&stiffness.component_div(&mass), |d, s| d.max(libm::sqrt(s)));
+    1.0 / rate.max()
+}
+
+/// The warnings a run's parameters deserve, at most one of each kind.
+pub fn warnings(p: &Params) -> impl Iterator<Item = Warning> {
+    let c = p.config();
+    let first = |v: Vector6| v.iter().position(|&x| x > 0.0);
+    let stiction = first(c.friction.fc - c.friction.fs)
+        .filter(|_| c.friction.model == crate::params::FrictionModel::Lugre)
+        .map(|axis| Warning::NoStictionPeak { axis });
+    let step = p.sim().period / f64::from(p.sim().substeps);
+    let tc = fastest_time_constant(p);
+    let large = (step > tc).then_some(Warning::StepTooLarge {
+        step,
+        time_constant: tc,
+    });
+    let inside = first(c.reference.start - c.contact.points)
+        .map(|axis| Warning::StartsInsideObject { axis });
+    [stiction, large, inside].into_iter().flatten()
+}
