@@ -177,7 +177,7 @@ mod tests {
     #[test]
     fn as_printed_sign_flips_the_bristle_term_only() {
         let p = paper();
-        let (v, z) = (0.03, 0.05);
+        let (v, z): (f64, f64) = (0.03, 0.05);
         let rate = v.abs() / p.g(v);
         let (std_f, zd) = p.eval(v, z, FrictionSign::Standard);
         let (pr_f, zd2) = p.eval(v, z, FrictionSign::AsPrinted);

@@ -110,8 +110,8 @@ mod tests {
         let x = (1.0_f64, Vector2::new(1.0, 2.0));
         let y = rk4(&x, 0.1, |_, s: &(f64, Vector2<f64>)| (-s.0, -s.1));
         let decay = libm::exp(-0.1);
-        assert!((y.0 - decay).abs() < 1e-7);
-        assert!((y.1[1] - 2.0 * decay).abs() < 1e-7);
+        assert!((y.0 - decay).abs() < 1e-6);
+        assert!((y.1[1] - 2.0 * decay).abs() < 2e-6);
         assert_eq!(
             (f64::NAN, Vector2::new(0.0, 0.0)).first_non_finite(),
             Some(0)

@@ -14,7 +14,8 @@
 //! parameters have been validated by [`params::Params::new`].
 //!
 //! ```
-//! use gripcore::params::{Config, ControllerKind, Params};
+//! use gripcore::control::ControllerKind;
+//! use gripcore::params::{Config, Params};
 //! use gripcore::closed_loop::ClosedLoop;
 //! use gripcore::control::pd::Pd;
 //!

@@ -1,0 +1,6 @@
+"""``python -m gripcore``: the :mod:`gripcore.cli` command line."""
+
+from .cli import main
+
+if __name__ == "__main__":
+    raise SystemExit(main())

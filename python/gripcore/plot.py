@@ -1,0 +1,339 @@
+"""Plots of :class:`~gripcore.result.Result` objects (needs matplotlib:
+``pip install 'gripcore[plot]'``).
+
+matplotlib is imported when a plot is first made, with the non-interactive Agg backend
+unless a backend has already been chosen (``MPLBACKEND``, ``matplotlibrc``,
+``matplotlib.use``, or an imported ``pyplot``). Nothing here calls ``plt.show()``: every
+function returns its :class:`~matplotlib.figure.Figure`, to save or show as you like.
+
+``ax``: every function draws into new axes by default, or into the axes you pass: one
+Axes for single-panel plots, a sequence of the documented number of Axes otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from typing import TYPE_CHECKING, Any, Sequence
+
+import numpy as np
+
+from ._axes import AXES, N_FINGERS
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .result import Result
+
+__all__ = [
+    "compare",
+    "plot_errors",
+    "plot_forces",
+    "plot_learning",
+    "plot_paths",
+    "plot_torques",
+]
+
+_PART_LABELS = {"pd": "PD  -Kv r", "nn": "NN  -f_hat", "robust": "robust  v", "force": "force loop"}
+
+
+def _pyplot() -> Any:
+    """``matplotlib.pyplot``, selecting Agg first if no backend has been chosen."""
+    try:
+        import matplotlib
+    except ImportError as e:
+        raise ImportError("gripcore's plots need matplotlib: pip install 'gripcore[plot]'") from e
+    if "matplotlib.pyplot" not in sys.modules:
+        get = getattr(matplotlib.rcParams, "_get_backend_or_none", None)
+        chosen = get() if get is not None else os.environ.get("MPLBACKEND")
+        if not chosen:
+            matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _panels(
+    ax: Any, n: int, nrows: int, ncols: int, size: tuple[float, float], what: str
+) -> tuple[Figure, list[Axes]]:
+    """New ``nrows x ncols`` axes (row-major, first ``n``), or the ``n`` Axes given."""
+    if ax is None:
+        plt = _pyplot()
+        fig, axs = plt.subplots(nrows, ncols, figsize=size, squeeze=False, layout="constrained")
+        return fig, list(axs.flat)[:n]
+    axs = [ax] if hasattr(ax, "plot") else list(np.asarray(ax, dtype=object).ravel())
+    if len(axs) != n:
+        wanted = "an Axes" if n == 1 else f"a sequence of {n} Axes"
+        raise ValueError(f"{what} draws {n} panel(s): pass {wanted}, got {len(axs)}")
+    return axs[0].figure, axs
+
+
+def _axis_panels(ax: Any, what: str) -> tuple[Figure, list[Axes]]:
+    """Six panels in axis order x1, y1, ..., laid out with one column per finger
+    (x on top, y below)."""
+    if ax is None:
+        plt = _pyplot()
+        fig, grid = plt.subplots(
+            2, N_FINGERS, figsize=(12, 6), sharex=True, squeeze=False, layout="constrained"
+        )
+        return fig, [grid[j][i] for i in range(N_FINGERS) for j in range(2)]
+    return _panels(ax, len(AXES), 2, N_FINGERS, (12, 6), what)
+
+
+def _finger_label(i: int) -> str:
+    return f"finger {i + 1}"
+
+
+def _expanded(res: Result, section: str, name: str) -> np.ndarray:
+    return np.asarray(res.config.to_core()[section][name], dtype=np.float64)
+
+
+def _nanrange(*arrays: Any) -> tuple[float, float]:
+    vals = np.concatenate([np.ravel(a) for a in arrays])
+    vals = vals[np.isfinite(vals)]
+    if vals.size == 0:
+        return -1.0, 1.0
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.08 * (hi - lo) if hi > lo else max(abs(hi), 1e-3) * 0.1
+    return lo - pad, hi + pad
+
+
+def _shade_object(
+    ax: Axes, xs: float, ys: float, xlim: tuple[float, float], ylim: tuple[float, float]
+) -> None:
+    """Shade the object region ``x > xs or y > ys`` (an L shape), generously past the view."""
+    big = 10.0 * max(xlim[1] - xlim[0], ylim[1] - ylim[0], 1e-3)
+    x0, x1 = xlim[0] - big, xlim[1] + big
+    y0, y1 = ylim[0] - big, ylim[1] + big
+    ax.fill(
+        [xs, x1, x1, x0, x0, xs],
+        [y0, y0, y1, y1, ys, ys],
+        color="0.85",
+        zorder=0,
+        label="object (x > xs or y > ys)",
+    )
+
+
+# ---------------------------------------------------------------------------- paths
+
+
+def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
+    """Actual path ``q`` and desired path ``q_des`` of each finger (paper Figs. 3, 5).
+
+    ``frame="finger"`` (default): three panels, one per finger, in that finger's own
+    (x, y) axis frame; the start (``reference.start``) and the contact point
+    (``contact.points``) are marked and the object region ``x > xs or y > ys`` is shaded.
+    ``frame="world"``: one panel with the three fingers placed around the object by the
+    default geometry of :mod:`gripcore.config` (the disc is drawn when ``contact.points``
+    is the default).
+    """
+    if frame == "world":
+        return _plot_paths_world(res, ax)
+    if frame != "finger":
+        raise ValueError(f"frame must be 'finger' or 'world', got {frame!r}")
+    fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "plot_paths")
+    points = _expanded(res, "contact", "points")
+    start = _expanded(res, "reference", "start")
+    for i, a in enumerate(axs):
+        ix, iy = 2 * i, 2 * i + 1
+        xs, ys = points[ix], points[iy]
+        xlim = _nanrange(res.q[:, ix], res.q_des[:, ix], [start[ix], xs])
+        ylim = _nanrange(res.q[:, iy], res.q_des[:, iy], [start[iy], ys])
+        _shade_object(a, xs, ys, xlim, ylim)
+        a.plot(res.q_des[:, ix], res.q_des[:, iy], "k--", lw=1.2, label="desired q_des")
+        a.plot(res.q[:, ix], res.q[:, iy], color="C0", lw=1.6, label="actual q")
+        a.plot(start[ix], start[iy], "o", color="C2", label="start")
+        a.plot(xs, ys, "X", color="C3", ms=9, label="contact point")
+        a.set_xlim(*xlim)
+        a.set_ylim(*ylim)
+        a.locator_params(axis="x", nbins=5)
+        a.set_xlabel(f"{AXES[ix]} [m]")
+        a.set_ylabel(f"{AXES[iy]} [m]")
+        a.set_title(_finger_label(i))
+        a.grid(True, alpha=0.3)
+    axs[0].legend(loc="best", fontsize="small")
+    fig.suptitle(f"Paths in each finger's frame ({res.config.controller.kind})")
+    return fig
+
+
+def _plot_paths_world(res: Result, ax: Any) -> Figure:
+    from .config import DEFAULT_CONTACT_POINTS, FINGER_ANGLES_DEG, OBJECT_RADIUS, START_RADIUS
+
+    fig, (a,) = _panels(ax, 1, 1, 1, (6, 6), "plot_paths(frame='world')")
+    points = _expanded(res, "contact", "points")
+    if np.allclose(points, DEFAULT_CONTACT_POINTS):
+        th = np.linspace(0.0, 2.0 * math.pi, 256)
+        a.fill(
+            OBJECT_RADIUS * np.cos(th),
+            OBJECT_RADIUS * np.sin(th),
+            color="0.85",
+            zorder=0,
+            label="object",
+        )
+    for i, deg in enumerate(FINGER_ANGLES_DEG):
+        c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        origin = np.array([START_RADIUS * c, START_RADIUS * s])
+        inward = -np.array([math.copysign(1.0, c), math.copysign(1.0, s)])
+        # finger frame -> world: origin at the start, + along each axis toward the object
+        q_des, q, qs = (
+            origin + inward * arr[..., 2 * i : 2 * i + 2] for arr in (res.q_des, res.q, points)
+        )
+        a.plot(q_des[..., 0], q_des[..., 1], "k--", lw=1.0, label="desired" if i == 0 else None)
+        a.plot(q[..., 0], q[..., 1], color=f"C{i}", lw=1.6, label=_finger_label(i))
+        a.plot(qs[0], qs[1], "X", color=f"C{i}", ms=8)
+    a.set_aspect("equal", adjustable="datalim")
+    a.set_xlabel("x [m]")
+    a.set_ylabel("y [m]")
+    a.set_title(f"Finger paths ({res.config.controller.kind})")
+    a.grid(True, alpha=0.3)
+    a.legend(loc="best", fontsize="small")
+    return fig
+
+
+# ---------------------------------------------------------------------------- time plots
+
+
+def plot_errors(res: Result, ax: Any = None) -> Figure:
+    """Tracking error ``q - q_des`` of every axis against time (paper Figs. 4, 6)."""
+    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), "plot_errors")
+    err = res.q - res.q_des
+    for i, name in enumerate(AXES):
+        a.plot(res.t, err[:, i], label=name)
+    a.axhline(0.0, color="k", lw=0.6)
+    a.set_xlabel("t [s]")
+    a.set_ylabel("q - q_des [m]")
+    a.set_title(f"Tracking errors ({res.config.controller.kind})")
+    a.grid(True, alpha=0.3)
+    a.legend(ncol=3, fontsize="small")
+    return fig
+
+
+def plot_forces(res: Result, ax: Any = None) -> Figure:
+    """Contact force ``lambda`` against ``lambda_d``, one panel per finger with its x and
+    y axes (paper Figs. 7, 8)."""
+    fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4), "plot_forces")
+    for i, a in enumerate(axs):
+        for j, color in ((0, "C0"), (1, "C1")):
+            k = 2 * i + j
+            a.plot(res.t, res.force[:, k], color=color, label=f"{AXES[k]}")
+            a.plot(
+                res.t, res.force_des[:, k], "--", color=color, lw=1.0, label=f"{AXES[k]} desired"
+            )
+        a.set_xlabel("t [s]")
+        a.set_ylabel("force [N]")
+        a.set_title(_finger_label(i))
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize="small")
+    fig.suptitle(f"Contact forces ({res.config.controller.kind})")
+    return fig
+
+
+def plot_torques(res: Result, ax: Any = None) -> Figure:
+    """The control input ``tau`` and its terms (``tau_parts``: PD, NN, robust, force
+    loop) per axis; six panels."""
+    fig, axs = _axis_panels(ax, "plot_torques")
+    for k, a in enumerate(axs):
+        a.plot(res.t, res.tau[:, k], color="k", lw=1.4, label="tau")
+        for n, (part, values) in enumerate(res.tau_parts.items()):
+            a.plot(res.t, values[:, k], color=f"C{n}", lw=1.0, label=_PART_LABELS.get(part, part))
+        a.set_title(AXES[k])
+        a.set_ylabel("[N]")
+        a.grid(True, alpha=0.3)
+    for a in axs[1::2]:
+        a.set_xlabel("t [s]")
+    axs[0].legend(fontsize="small")
+    fig.suptitle(f"Control input and its terms ({res.config.controller.kind})")
+    return fig
+
+
+def plot_learning(res: Result, ax: Any = None) -> Figure:
+    """The NN's learning: ``weights_norm`` against time (top) and ``f_hat`` against the
+    true ``f(h)`` per axis (six panels). ``ax``: a sequence of 7 Axes, the norm's first."""
+    if ax is None:
+        plt = _pyplot()
+        fig = plt.figure(figsize=(12, 8), layout="constrained")
+        gs = fig.add_gridspec(3, N_FINGERS)
+        a_w = fig.add_subplot(gs[0, :])
+        axs = [fig.add_subplot(gs[1 + j, i]) for i in range(N_FINGERS) for j in range(2)]
+    else:
+        fig, all_axes = _panels(ax, 1 + len(AXES), 1, 1, (0, 0), "plot_learning")
+        a_w, axs = all_axes[0], all_axes[1:]
+    a_w.plot(res.t, res.weights_norm, color="C4")
+    a_w.set_xlabel("t [s]")
+    a_w.set_ylabel("||W||")
+    a_w.set_title("NN weight norm")
+    a_w.grid(True, alpha=0.3)
+    for k, a in enumerate(axs):
+        a.plot(res.t, res.f_true[:, k], "k--", lw=1.0, label="f(h) true")
+        a.plot(res.t, res.f_hat[:, k], color="C0", label="f_hat")
+        a.set_title(AXES[k])
+        a.set_ylabel("[N]")
+        a.grid(True, alpha=0.3)
+    for a in axs[1::2]:
+        a.set_xlabel("t [s]")
+    axs[0].legend(fontsize="small")
+    fig.suptitle(f"Learning ({res.config.controller.kind})")
+    return fig
+
+
+# ---------------------------------------------------------------------------- comparison
+
+
+def compare(
+    results: Sequence[Result],
+    labels: Sequence[str] | None = None,
+    quantity: str = "error",
+    ax: Any = None,
+) -> Figure:
+    """Overlay several results.
+
+    ``quantity``: ``"error"`` (``q - q_des``, six panels), ``"force"`` (``lambda``, six
+    panels, the first result's ``lambda_d`` dashed) or ``"path"`` (three finger-frame
+    panels, the first result's desired path dashed and object region shaded).
+    ``labels`` default to each result's controller kind.
+    """
+    results = list(results)
+    if not results:
+        raise ValueError("compare needs at least one result")
+    labels = [r.config.controller.kind for r in results] if labels is None else list(labels)
+    if len(labels) != len(results):
+        raise ValueError(f"got {len(results)} results but {len(labels)} labels")
+    if quantity == "path":
+        fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "compare(quantity='path')")
+        first = results[0]
+        points = _expanded(first, "contact", "points")
+        for i, a in enumerate(axs):
+            ix, iy = 2 * i, 2 * i + 1
+            xlim = _nanrange(*(r.q[:, ix] for r in results), first.q_des[:, ix], [points[ix]])
+            ylim = _nanrange(*(r.q[:, iy] for r in results), first.q_des[:, iy], [points[iy]])
+            _shade_object(a, points[ix], points[iy], xlim, ylim)
+            a.plot(first.q_des[:, ix], first.q_des[:, iy], "k--", lw=1.0, label="desired")
+            for n, (r, lab) in enumerate(zip(results, labels)):
+                a.plot(r.q[:, ix], r.q[:, iy], color=f"C{n}", label=lab)
+            a.set_xlim(*xlim)
+            a.set_ylim(*ylim)
+            a.locator_params(axis="x", nbins=5)
+            a.set_xlabel(f"{AXES[ix]} [m]")
+            a.set_ylabel(f"{AXES[iy]} [m]")
+            a.set_title(_finger_label(i))
+            a.grid(True, alpha=0.3)
+        axs[0].legend(fontsize="small")
+        return fig
+    if quantity not in ("error", "force"):
+        raise ValueError(f"quantity must be 'error', 'force' or 'path', got {quantity!r}")
+    fig, axs = _axis_panels(ax, f"compare(quantity={quantity!r})")
+    for k, a in enumerate(axs):
+        if quantity == "force":
+            a.plot(results[0].t, results[0].force_des[:, k], "k--", lw=1.0, label="desired")
+        for n, (r, lab) in enumerate(zip(results, labels)):
+            y = r.q[:, k] - r.q_des[:, k] if quantity == "error" else r.force[:, k]
+            a.plot(r.t, y, color=f"C{n}", label=lab)
+        a.set_title(AXES[k])
+        a.set_ylabel("q - q_des [m]" if quantity == "error" else "force [N]")
+        a.grid(True, alpha=0.3)
+    for a in axs[1::2]:
+        a.set_xlabel("t [s]")
+    axs[0].legend(fontsize="small")
+    return fig

@@ -1,0 +1,299 @@
+"""The result of a run: logged arrays, metrics and the config that produced them.
+
+Arrays are float64 and time-major: ``t`` is ``(n,)``, per-axis arrays ``(n, 6)`` with
+columns ordered as :data:`AXES`. :meth:`Result.save` writes an ``.npz`` file that
+:func:`load` reads back exactly.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Mapping
+
+import numpy as np
+
+from ._axes import AXES, N_AXES
+from .config import Config
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+    from matplotlib.figure import Figure
+
+__all__ = ["AXES", "QUANTITIES", "Result", "load"]
+
+QUANTITIES: dict[str, str] = {
+    "q": "m",
+    "q_des": "m",
+    "v": "m/s",
+    "v_des": "m/s",
+    "z": "m",
+    "force": "N",
+    "force_des": "N",
+    "tau": "N",
+    "tau_pd": "N",
+    "tau_nn": "N",
+    "tau_robust": "N",
+    "tau_force": "N",
+    "f_true": "N",
+    "f_hat": "N",
+}
+"""Per-axis logged quantities (core key -> unit). ``tau`` is the generalized force on
+the finger axis, N (``M v' = tau - F - lambda - tau_d`` with ``M`` in kg)."""
+
+TAU_PARTS: tuple[str, ...] = ("pd", "nn", "robust", "force")
+"""Keys of :attr:`Result.tau_parts`: the terms of ``tau`` (PD, NN, robust, force loop)."""
+
+_FORMAT_VERSION = 1
+
+
+def _metric_value(v: Any) -> float | np.ndarray:
+    if np.ndim(v) == 0:
+        return float(v)
+    arr = np.asarray(v)
+    return arr.copy() if arr.dtype == np.bool_ else np.asarray(arr, dtype=np.float64).copy()
+
+
+class Result:
+    """One simulation run.
+
+    Attributes:
+        t: time, s, ``(n,)``.
+        q, q_des, v, v_des, z: position, desired position, velocity, desired velocity
+            (m, m/s) and LuGre bristle state (m), ``(n, 6)``.
+        force, force_des: sensed contact force ``lambda`` and ``lambda_d``, N, ``(n, 6)``.
+        tau: control input, N, ``(n, 6)``; ``tau_parts`` its terms ``"pd"``, ``"nn"``,
+            ``"robust"``, ``"force"``.
+        f_true, f_hat: the unknown dynamics ``f(h)`` (3.13) and the NN's estimate.
+        weights_norm: Frobenius norm of the NN weights ``W``, ``(n,)``.
+        metrics: scalars as float, per-axis values as numpy arrays of 6.
+        config: the :class:`~gripcore.config.Config` that was run.
+        divergence: ``None``, or ``{"t", "axis", "quantity"}`` if the run diverged.
+        warnings: the core's warnings for this run.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    q_des: np.ndarray
+    v: np.ndarray
+    v_des: np.ndarray
+    z: np.ndarray
+    force: np.ndarray
+    force_des: np.ndarray
+    tau: np.ndarray
+    f_true: np.ndarray
+    f_hat: np.ndarray
+    weights_norm: np.ndarray
+
+    def __init__(self, data: Mapping[str, Any], config: Config) -> None:
+        """Build from the dict returned by ``gripcore._core.simulate`` and its Config."""
+        missing = [k for k in ("t", "weights_norm", "metrics", *QUANTITIES) if k not in data]
+        if missing:
+            raise ValueError(f"simulation output lacks {', '.join(missing)}")
+        self.config: Config = config
+        self.t = np.asarray(data["t"], dtype=np.float64).reshape(-1)
+        n = self.t.shape[0]
+        arrays: dict[str, np.ndarray] = {}
+        for key in QUANTITIES:
+            arr = np.asarray(data[key], dtype=np.float64)
+            if arr.shape != (n, N_AXES):
+                raise ValueError(
+                    f"simulation output {key!r} has shape {arr.shape}, expected {(n, N_AXES)}"
+                )
+            arrays[key] = arr
+        self.q = arrays["q"]
+        self.q_des = arrays["q_des"]
+        self.v = arrays["v"]
+        self.v_des = arrays["v_des"]
+        self.z = arrays["z"]
+        self.force = arrays["force"]
+        self.force_des = arrays["force_des"]
+        self.tau = arrays["tau"]
+        self.f_true = arrays["f_true"]
+        self.f_hat = arrays["f_hat"]
+        self.tau_parts: dict[str, np.ndarray] = {p: arrays[f"tau_{p}"] for p in TAU_PARTS}
+        self.weights_norm = np.asarray(data["weights_norm"], dtype=np.float64).reshape(-1)
+        if self.weights_norm.shape != (n,):
+            raise ValueError(
+                f"simulation output 'weights_norm' has shape {self.weights_norm.shape}, "
+                f"expected {(n,)}"
+            )
+        self.metrics: dict[str, float | np.ndarray] = {
+            str(k): _metric_value(v) for k, v in dict(data["metrics"]).items()
+        }
+        div = data.get("divergence")
+        self.divergence: dict[str, Any] | None = (
+            None
+            if div is None
+            else {"t": float(div["t"]), "axis": int(div["axis"]), "quantity": str(div["quantity"])}
+        )
+        self.warnings: tuple[str, ...] = tuple(str(w) for w in data.get("warnings") or ())
+
+    # ------------------------------------------------------------------ derived
+
+    @property
+    def error(self) -> np.ndarray:
+        """Tracking error ``e = q - q_des``, m, ``(n, 6)``."""
+        return self.q - self.q_des
+
+    @property
+    def force_error(self) -> np.ndarray:
+        """Force error ``lambda_e = lambda_d - lambda``, N, ``(n, 6)``."""
+        return self.force_des - self.force
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    def _arrays(self) -> dict[str, np.ndarray]:
+        """Every logged array under its core key."""
+        out = {"t": self.t}
+        for key in QUANTITIES:
+            out[key] = self.tau_parts[key[4:]] if key.startswith("tau_") else getattr(self, key)
+        out["weights_norm"] = self.weights_norm
+        return out
+
+    # ------------------------------------------------------------------ export
+
+    def to_pandas(self, layout: str = "wide") -> pandas.DataFrame:
+        """The logged arrays as a DataFrame (needs pandas: ``pip install 'gripcore[sweep]'``).
+
+        ``layout="wide"``: index ``t [s]``, one column per quantity and axis, named like
+        ``"q_x1 [m]"``, ``"force_y2 [N]"``, plus ``"weights_norm"``.
+        ``layout="long"``: columns ``t, axis, quantity, unit, value``, one row per sample,
+        quantity and axis (``axis`` is ``""`` for ``weights_norm``).
+        """
+        try:
+            import pandas as pd
+        except ImportError as e:
+            raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
+        arrays = self._arrays()
+        if layout == "wide":
+            cols: dict[str, np.ndarray] = {}
+            for key, unit in QUANTITIES.items():
+                for i, ax in enumerate(AXES):
+                    cols[f"{key}_{ax} [{unit}]"] = arrays[key][:, i]
+            cols["weights_norm"] = self.weights_norm
+            return pd.DataFrame(cols, index=pd.Index(self.t, name="t [s]"))
+        if layout == "long":
+            n = len(self)
+            frames = []
+            for key, unit in QUANTITIES.items():
+                frames.append(
+                    pd.DataFrame(
+                        {
+                            "t": np.tile(self.t, N_AXES),
+                            "axis": np.repeat(np.array(AXES, dtype=object), n),
+                            "quantity": key,
+                            "unit": unit,
+                            "value": arrays[key].T.reshape(-1),
+                        }
+                    )
+                )
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "t": self.t,
+                        "axis": "",
+                        "quantity": "weights_norm",
+                        "unit": "",
+                        "value": self.weights_norm,
+                    }
+                )
+            )
+            return pd.concat(frames, ignore_index=True)
+        raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON).
+
+        Returns the path written (numpy appends ``.npz`` when missing).
+        """
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_name(path.name + ".npz")
+        metrics = {
+            k: (v.tolist() if isinstance(v, np.ndarray) else float(v))
+            for k, v in self.metrics.items()
+        }
+        contents: dict[str, Any] = dict(self._arrays())
+        np.savez(
+            path,
+            **contents,
+            format_version=np.array(_FORMAT_VERSION),
+            config=np.array(self.config.to_toml()),
+            metrics=np.array(json.dumps(metrics)),
+            divergence=np.array(json.dumps(self.divergence)),
+            warnings=np.array(json.dumps(list(self.warnings))),
+        )
+        return path
+
+    # ------------------------------------------------------------------ plots
+
+    def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
+        """Plot ``kind``: ``"paths"``, ``"errors"``, ``"forces"``, ``"torques"`` or
+        ``"learning"`` (see :mod:`gripcore.plot`). Returns the Figure."""
+        from . import plot as _plot
+
+        fns = {
+            "paths": _plot.plot_paths,
+            "errors": _plot.plot_errors,
+            "forces": _plot.plot_forces,
+            "torques": _plot.plot_torques,
+            "learning": _plot.plot_learning,
+        }
+        if kind not in fns:
+            raise ValueError(f"kind must be one of {', '.join(fns)}, got {kind!r}")
+        return fns[kind](self, ax=ax, **kwargs)
+
+    def plot_paths(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """Paths in each finger's frame; see :func:`gripcore.plot.plot_paths`."""
+        return self.plot("paths", ax=ax, **kwargs)
+
+    def plot_errors(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """Tracking errors; see :func:`gripcore.plot.plot_errors`."""
+        return self.plot("errors", ax=ax, **kwargs)
+
+    def plot_forces(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """Contact forces; see :func:`gripcore.plot.plot_forces`."""
+        return self.plot("forces", ax=ax, **kwargs)
+
+    def plot_torques(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """Control terms; see :func:`gripcore.plot.plot_torques`."""
+        return self.plot("torques", ax=ax, **kwargs)
+
+    def plot_learning(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """NN weights and estimate; see :func:`gripcore.plot.plot_learning`."""
+        return self.plot("learning", ax=ax, **kwargs)
+
+    # ------------------------------------------------------------------ repr
+
+    def __repr__(self) -> str:
+        n = len(self)
+        span = f"t={self.t[0]:g}..{self.t[-1]:g} s" if n else "empty"
+        parts = [f"{self.config.controller.kind}", f"{self.config.sim.mode}", f"{n} samples", span]
+        rms = self.metrics.get("rms_tracking_error")
+        if rms is not None:
+            parts.append(f"rms_tracking_error={float(np.max(rms)):.3g} m")
+        made = self.metrics.get("contact_made")
+        if made is not None and np.ndim(made) == 1:
+            parts.append(f"contact {int(np.count_nonzero(made))}/{np.size(made)}")
+        if self.divergence is not None:
+            parts.append(f"DIVERGED at t={self.divergence['t']:g} s")
+        return f"<Result {', '.join(parts)}>"
+
+
+def load(path: str | os.PathLike[str]) -> Result:
+    """Read a :class:`Result` written by :meth:`Result.save`."""
+    with np.load(Path(path), allow_pickle=False) as npz:
+        files = set(npz.files)
+        if "config" not in files or "metrics" not in files:
+            raise ValueError(f"{path}: not a gripcore result file")
+        data: dict[str, Any] = {
+            k: npz[k].copy() for k in ("t", "weights_norm", *QUANTITIES) if k in files
+        }
+        data["metrics"] = json.loads(str(npz["metrics"]))
+        data["divergence"] = json.loads(str(npz["divergence"])) if "divergence" in files else None
+        data["warnings"] = json.loads(str(npz["warnings"])) if "warnings" in files else []
+        config = Config.from_toml_str(str(npz["config"]))
+    return Result(data, config)

@@ -1,0 +1,152 @@
+//! Closed-loop physics against closed-form solutions and convergence orders.
+
+use gripcore::closed_loop::{ClosedLoop, Mode};
+use gripcore::control::critic::Critic;
+use gripcore::control::exact::Exact;
+use gripcore::control::pd::Pd;
+use gripcore::control::pid::Pid;
+use gripcore::control::{Controller, ControllerKind, ForceGate};
+use gripcore::log::Log;
+use gripcore::params::{Config, FrictionModel};
+use gripcore::{Params, Vector6};
+
+fn run<C: Controller>(p: &Params, c: C) -> Log {
+    let mut log = Log::with_capacity(p.sim().log_len());
+    let out = ClosedLoop::new(p, c).run(&mut log, || true);
+    assert!(out.divergence.is_none(), "{:?}", out.divergence);
+    log
+}
+
+fn row(buf: &[f64], k: usize) -> Vector6 {
+    Vector6::from_column_slice(&buf[k * 6..k * 6 + 6])
+}
+
+/// PD on a plant without friction and contact is a linear second-order system:
+/// `M e'' + Kv e' + Kv Lambda e = 0` on the ramp, `e(0) = 0`, `e'(0) = -v_d`.
+#[test]
+fn pd_without_friction_or_contact_matches_closed_form() {
+    let mut cfg = Config::default();
+    cfg.controller.kind = ControllerKind::Pd;
+    cfg.friction.model = FrictionModel::None;
+    cfg.contact.ks = Vector6::zeros();
+    cfg.sim.t_end = 8.0; // inside the 10 s ramp
+    cfg.sim.log_every = 1;
+    let p = Params::new(cfg).unwrap();
+    let log = run(&p, Pd::new(&p));
+    let m = p.plant().mass[0];
+    let (kv, lam) = (20.0, 5.0);
+    let wn = (kv * lam / m).sqrt();
+    let zeta = kv / (2.0 * (kv * lam * m).sqrt());
+    assert!(zeta < 1.0, "the paper's gains on the reflected mass are underdamped");
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let mut worst: f64 = 0.0;
+    for k in 0..log.len() {
+        let t = log.t[k];
+        let e = row(&log.q, k) - row(&log.q_des, k);
+        for i in 0..6 {
+            let vd = p.reference().end[i] / 10.0;
+            let want = -vd / wd * (-zeta * wn * t).exp() * (wd * t).sin();
+            worst = worst.max((e[i] - want).abs());
+        }
+    }
+    assert!(worst < 1e-10, "max deviation from closed form: {worst}");
+}
+
+/// The exact model cancels f(h): `M r' = -Kv r`, so `r = r(0) exp(-Kv t / M)` off contact.
+#[test]
+fn exact_controller_makes_r_decay_exponentially() {
+    let mut cfg = Config::default();
+    cfg.controller.kind = ControllerKind::Exact;
+    cfg.sim.t_end = 9.0; // before contact
+    cfg.sim.log_every = 50;
+    let p = Params::new(cfg).unwrap();
+    let log = run(&p, Exact::new(&p));
+    let m = p.plant().mass[0];
+    for k in 0..log.len() {
+        let t = log.t[k];
+        let e = row(&log.q, k) - row(&log.q_des, k);
+        let ed = row(&log.v, k) - row(&log.v_des, k);
+        let r = ed + e * 5.0;
+        for i in 0..6 {
+            let r0 = -p.reference().end[i] / 10.0;
+            let want = r0 * (-20.0 * t / m).exp();
+            assert!((r[i] - want).abs() < 1e-9 * r0.abs(), "t={t} axis {i}: r={} want {want}", r[i]);
+        }
+        assert!(row(&log.force, k).iter().all(|&l| l == 0.0));
+    }
+}
+
+fn final_q<C: Controller>(p: &Params, c: C) -> Vector6 {
+    let log = run(p, c);
+    row(&log.q, log.len() - 1)
+}
+
+/// Sampled mode (ZOH + forward Euler) converges to continuous mode as the rate grows,
+/// at first order: ten times the rate, about a tenth of the deviation.
+#[test]
+fn sampled_mode_converges_to_continuous() {
+    for kind in [ControllerKind::Pid, ControllerKind::Critic] {
+        let mut cfg = Config::default();
+        cfg.controller.kind = kind;
+        cfg.sim.t_end = 9.0; // before contact: the switching at contact is not smooth
+        cfg.sim.dt = 1e-4;
+        let p = Params::new(cfg).unwrap();
+        let reference = match kind {
+            ControllerKind::Pid => final_q(&p, Pid::new(&p)),
+            _ => final_q(&p, Critic::new(&p)),
+        };
+        let mut devs = Vec::new();
+        for rate in [100.0, 1000.0, 10000.0] {
+            let mut c = cfg;
+            c.sim.mode = Mode::Sampled;
+            c.sim.control_rate = rate;
+            c.sim.substeps = 4;
+            let p = Params::new(c).unwrap();
+            let q = match kind {
+                ControllerKind::Pid => final_q(&p, Pid::new(&p)),
+                _ => final_q(&p, Critic::new(&p)),
+            };
+            devs.push((q - reference).amax());
+        }
+        for w in devs.windows(2) {
+            let ratio = w[0] / w[1];
+            assert!((5.0..20.0).contains(&ratio), "{kind:?}: deviations {devs:?} do not shrink at first order");
+        }
+        assert!(devs[2] < 1e-4, "{kind:?}: {devs:?}");
+    }
+}
+
+/// With the force loop always on, the desired force is applied before contact (E7).
+#[test]
+fn force_gate_always_pushes_before_contact() {
+    let mut cfg = Config::default();
+    cfg.controller.kind = ControllerKind::Pd;
+    cfg.force.gate = ForceGate::Always;
+    cfg.sim.t_end = 0.5;
+    cfg.sim.log_every = 1;
+    let p = Params::new(cfg).unwrap();
+    let log = run(&p, Pd::new(&p));
+    let f = row(&log.tau_force, 0);
+    assert!((f - Vector6::repeat(0.5 + 64.0 * 0.5)).amax() < 1e-12);
+    cfg.force.gate = ForceGate::Contact;
+    let p = Params::new(cfg).unwrap();
+    let log = run(&p, Pd::new(&p));
+    assert_eq!(row(&log.tau_force, 0), Vector6::zeros());
+}
+
+/// Logged samples: t = 0 and every log_every-th step after it; the torque is the sum of its parts.
+#[test]
+fn log_layout_and_torque_breakdown() {
+    let mut cfg = Config::default();
+    cfg.controller.kind = ControllerKind::Critic;
+    cfg.sim.t_end = 1.0;
+    cfg.sim.log_every = 7;
+    let p = Params::new(cfg).unwrap();
+    let log = run(&p, Critic::new(&p));
+    assert_eq!(log.len(), 1000 / 7 + 1);
+    assert_eq!(log.t[1], 7e-3);
+    for k in 0..log.len() {
+        let sum = row(&log.tau_pd, k) + row(&log.tau_nn, k) + row(&log.tau_robust, k) + row(&log.tau_force, k);
+        assert!((sum - row(&log.tau, k)).amax() < 1e-12);
+    }
+}
