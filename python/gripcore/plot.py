@@ -30,6 +30,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = [
     "compare",
     "plot_errors",
+    "plot_force_errors",
     "plot_forces",
     "plot_learning",
     "plot_paths",
@@ -227,6 +228,21 @@ def plot_forces(res: Result, ax: Any = None) -> Figure:
         a.grid(True, alpha=0.3)
         a.legend(fontsize="small")
     fig.suptitle(f"Contact forces ({res.config.controller.kind})")
+    return fig
+
+
+def plot_force_errors(res: Result, ax: Any = None) -> Figure:
+    """Force error ``lambda_d - lambda`` of every axis against time (paper Fig. 9)."""
+    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), "plot_force_errors")
+    err = res.force_des - res.force
+    for i, name in enumerate(AXES):
+        a.plot(res.t, err[:, i], label=name)
+    a.axhline(0.0, color="k", lw=0.6)
+    a.set_xlabel("t [s]")
+    a.set_ylabel("lambda_d - lambda [N]")
+    a.set_title(f"Force errors ({res.config.controller.kind})")
+    a.grid(True, alpha=0.3)
+    a.legend(ncol=3, fontsize="small")
     return fig
 
 

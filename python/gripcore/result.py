@@ -231,7 +231,7 @@ class Result:
     # ------------------------------------------------------------------ plots
 
     def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
-        """Plot ``kind``: ``"paths"``, ``"errors"``, ``"forces"``, ``"torques"`` or
+        """Plot ``kind``: ``"paths"``, ``"errors"``, ``"forces"``, ``"force_errors"``, ``"torques"`` or
         ``"learning"`` (see :mod:`gripcore.plot`). Returns the Figure."""
         from . import plot as _plot
 
@@ -239,6 +239,7 @@ class Result:
             "paths": _plot.plot_paths,
             "errors": _plot.plot_errors,
             "forces": _plot.plot_forces,
+            "force_errors": _plot.plot_force_errors,
             "torques": _plot.plot_torques,
             "learning": _plot.plot_learning,
         }

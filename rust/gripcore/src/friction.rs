@@ -36,7 +36,7 @@ impl LugreAxis {
     #[inline]
     pub fn g(&self, v: f64) -> f64 {
         let x = v / self.vs;
-        (self.fc + (self.fs - self.fc) * libm::exp(-x * x)) / self.sigma0
+        (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x)) / self.sigma0
     }
 
     /// The Stribeck curve, the steady-state friction at constant velocity:

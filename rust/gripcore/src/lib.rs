@@ -39,6 +39,7 @@ pub mod error;
 pub mod friction;
 pub mod integrate;
 pub mod log;
+mod math;
 pub mod metrics;
 pub mod params;
 pub mod plant;

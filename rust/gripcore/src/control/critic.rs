@@ -46,7 +46,7 @@ impl Basis {
     pub fn apply(self, h: &Input) -> Input {
         match self {
             Basis::Identity => *h,
-            Basis::Tanh => h.map(libm::tanh),
+            Basis::Tanh => h.map(crate::math::tanh),
             Basis::Sigmoid => h.map(logistic),
         }
     }
@@ -66,7 +66,7 @@ pub enum ZSource {
 /// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
 #[inline]
 pub fn logistic(x: f64) -> f64 {
-    1.0 / (1.0 + libm::exp(-x))
+    1.0 / (1.0 + crate::math::exp(-x))
 }
 
 /// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.

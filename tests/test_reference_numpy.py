@@ -1,0 +1,101 @@
+"""The Rust core against an independent NumPy model (tests/numpy_reference.py) of
+DESIGN.md section 2: pd controller, continuous mode, RK4 on the joined state.
+
+Observed agreement (paper Case 2, 11 s, dt = 1e-3): q, z ~ 4e-16, v ~ 4e-15,
+force ~ 7e-14, tau ~ 5e-12 (the force gain Kf = 64 amplifies the force difference);
+the tolerance here is 1e-9 absolute.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import gripcore
+from numpy_reference import PdModel
+
+ATOL = 1e-9
+
+# Contact points from the documented geometry: fingers at 45, 165, 285 degrees travel
+# 50 mm radially inward; each axis's contact point is the travel along that axis.
+POINTS = [0.05 * abs(f(math.radians(d))) for d in (45.0, 165.0, 285.0) for f in (math.cos, math.sin)]
+
+COMPARED = ("t", "q", "v", "z", "force", "tau", "q_des", "v_des", "force_des", "f_true")
+
+
+def _run_core(changes: dict) -> gripcore.Result:
+    cfg = gripcore.presets.paper_case2(controller="pd").replace_many(changes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", gripcore.GripcoreWarning)
+        return gripcore.simulate(cfg)
+
+
+def _compare(res: gripcore.Result, ref: dict) -> None:
+    assert res.t.shape == ref["t"].shape
+    got = {k: getattr(res, k) for k in COMPARED}
+    got["tau_pd"] = res.tau_parts["pd"]
+    got["tau_force"] = res.tau_parts["force"]
+    for key, value in got.items():
+        np.testing.assert_allclose(value, ref[key], rtol=0, atol=ATOL, err_msg=key)
+
+
+def test_contact_points_match_documented_geometry():
+    cfg = gripcore.presets.paper_case2(controller="pd")
+    np.testing.assert_allclose(cfg.contact.points, POINTS, rtol=0, atol=1e-15)
+
+
+CASES = {
+    "standard": ({}, {}),
+    "sign-as-printed": ({"friction.sign": "as-printed"}, {"friction_sign": "as-printed"}),
+    "friction-none": ({"friction.model": "none"}, {"friction_model": "none"}),
+}
+
+
+@pytest.mark.parametrize(
+    "name, log_every",
+    [("standard", 1), ("standard", 10), ("sign-as-printed", 10), ("friction-none", 1)],
+)
+def test_pd_case2_matches_numpy(name, log_every):
+    core_changes, model_kw = CASES[name]
+    t_end = 11.0  # past the path's end at 10 s: contact and the force loop are exercised
+    res = _run_core({"sim.t_end": t_end, "sim.log_every": log_every, **core_changes})
+    ref = PdModel(qs=POINTS, t_end=t_end, dt=1e-3, log_every=log_every, **model_kw).run()
+    assert len(res) == 11000 // log_every + 1
+    # The run reaches contact on every axis, and the force loop acts.
+    assert (res.force > 0).any(axis=0).all()
+    assert np.abs(res.tau_parts["force"]).max() > 1.0
+    if name == "friction-none":
+        assert np.all(res.z == 0.0)
+    else:
+        assert np.abs(res.z).max() > 1e-3
+    _compare(res, ref)
+
+
+def test_pd_mass_as_printed_tiny_step_matches_numpy():
+    # M = J_G / (gamma^2 + m) = 6.1e-5 kg: the loop's time constant is ~3 us.
+    t_end, dt = 2e-3, 1e-6
+    res = _run_core(
+        {"gripper.mass_formula": "as-printed", "sim.t_end": t_end, "sim.dt": dt, "sim.log_every": 1}
+    )
+    ref = PdModel(qs=POINTS, t_end=t_end, dt=dt, log_every=1, mass_formula="as-printed").run()
+    assert len(res) == 2001
+    # The light finger catches up with the reference speed within the 2 ms.
+    np.testing.assert_allclose(res.v[-1], res.v_des[-1], rtol=0.05)
+    _compare(res, ref)
+
+
+def test_pd_gate_always_matches_numpy():
+    # As (3.24) is printed: the force loop acts before contact too and pushes the fingers
+    # off their path, into the object long before the path ends (t = 10 s).
+    t_end = 3.0
+    res = _run_core({"force.gate": "always", "sim.t_end": t_end, "sim.log_every": 10})
+    ref = PdModel(qs=POINTS, t_end=t_end, dt=1e-3, log_every=10, gate="always").run()
+    free = res.force == 0.0
+    assert free[0].all() and (~free).any()
+    # Where lambda = 0 the force term is lambda_d (1 + Kf) = 32.5 N.
+    np.testing.assert_allclose(res.tau_parts["force"][free], 0.5 * 65.0, rtol=0, atol=1e-12)
+    assert (res.metrics["contact_time"][res.metrics["contact_made"]] < t_end).all()
+    _compare(res, ref)
