@@ -197,6 +197,29 @@ def test_simulation_diverged_carries_partial_result():
     assert "DIVERGED" in repr(res)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="SimulationDiverged's message (errors.py) always says \"quantity 'q' is not finite\", "
+    "but the core stops a run when |q| passes POSITION_BOUND = 1e3 m while still finite (here "
+    "q ~ 1e17 m at t = 2 ms, see the NumPy model); the core's own message ('is not finite or "
+    "beyond 1000 m', passed as divergence['message']) is dropped by the Python layer",
+)
+def test_divergence_message_is_true_when_q_passes_the_bound_while_finite():
+    import math
+
+    from numpy_reference import PdModel
+
+    pts = [0.05 * abs(f(math.radians(d))) for d in (45.0, 165.0, 285.0) for f in (math.cos, math.sin)]
+    ref = PdModel(qs=pts, mass_formula="as-printed", dt=1e-3, t_end=2e-3, log_every=1).run()
+    q_at_divergence = ref["q"][-1]
+    assert np.isfinite(q_at_divergence).all() and np.abs(q_at_divergence).max() > 1e3
+    with pytest.raises(gripcore.SimulationDiverged) as info:
+        run_quiet(_diverging())
+    msg = str(info.value)
+    # The state was finite: the message must say it left the bound, not that it is non-finite.
+    assert "beyond" in msg or "bound" in msg or "1000" in msg or "1e+03" in msg
+
+
 def test_simulation_diverged_pickles_with_its_attributes():
     with pytest.raises(gripcore.SimulationDiverged) as info:
         run_quiet(_diverging())

@@ -413,3 +413,22 @@ def test_as_printed_mass_with_tiny_step_does_not_warn_about_the_step(base):
 def test_start_inside_object_warns(base):
     with pytest.warns(GripcoreWarning, match="inside the object"):
         gripcore.simulate(base.replace_many({"reference.start": 0.06, "friction.fs": 0.3}))
+
+
+# ------------------------------------------------------------------ property: TOML round trip
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+_finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+_axis = st.one_of(_finite, st.lists(_finite, min_size=6, max_size=6))
+
+
+@settings(max_examples=60, deadline=None)
+@given(ks=_axis, points=_axis, kv=_axis, dt=_finite, seed=st.integers(0, 2**63 - 1),
+       kind=st.sampled_from(["critic", "pd", "pid", "exact"]))
+def test_toml_round_trip_property(ks, points, kv, dt, seed, kind):
+    cfg = Config().replace_many({"contact.ks": ks, "contact.points": points, "controller.Kv": kv,
+                                 "sim.dt": dt, "sim.seed": seed, "controller.kind": kind})
+    text = cfg.to_toml()
+    assert Config.from_toml_str(text) == cfg
+    assert Config.from_toml_str(_dumps_toml(cfg.to_dict())) == cfg

@@ -215,3 +215,28 @@ def test_full_case2_runs_make_contact_and_hold_lambda_d():
         np.testing.assert_allclose(res.force[late].mean(axis=0), 0.5, atol=0.1, err_msg=controller)
         if controller == "exact":
             assert np.abs(m["final_force_error"]).max() < 0.01
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_q0_equals_a_per_axis_reference_start(mode):
+    start = [0.001, 0.002, 0.003, 0.004, 0.005, 0.006]
+    cfg = gripcore.presets.paper_case2("critic").replace_many(
+        {"reference.start": start, "sim.t_end": 0.5, "sim.mode": mode}
+    )
+    res = run_quiet(cfg)
+    np.testing.assert_array_equal(res.q[0], start)
+    np.testing.assert_array_equal(res.q_des[0], start)
+    np.testing.assert_allclose(res.v_des[0], (np.asarray(DEFAULT_CONTACT_POINTS) - start) / 10.0, rtol=1e-15)
+
+
+@pytest.mark.parametrize("t_end, log_every, n, t_last", [
+    (1.001, 10, 101, 1.0),  # 1001 steps: the last one is not a multiple of 10
+    (1.0, 7, 1000 // 7 + 1, 0.994),
+    (1.0, 1000, 2, 1.0),
+    (1.0, 5000, 1, 0.0),  # only t = 0
+])
+def test_log_length_when_steps_do_not_divide(t_end, log_every, n, t_last):
+    res = run_quiet(gripcore.presets.paper_case2("pd").replace_many(
+        {"sim.t_end": t_end, "sim.log_every": log_every}))
+    assert len(res) == n == round(t_end / 1e-3) // log_every + 1
+    assert res.t[-1] == pytest.approx(t_last, abs=1e-12)

@@ -99,3 +99,27 @@ def test_pd_gate_always_matches_numpy():
     np.testing.assert_allclose(res.tau_parts["force"][free], 0.5 * 65.0, rtol=0, atol=1e-12)
     assert (res.metrics["contact_time"][res.metrics["contact_made"]] < t_end).all()
     _compare(res, ref)
+
+
+@pytest.mark.parametrize(
+    "kind, amplitude, frequency",
+    [("constant", [0.3, -0.2, 0.1, 0.0, 0.5, -0.4], 1.0), ("sine", 0.4, [0.5, 1.0, 1.5, 2.0, 2.5, 3.0])],
+)
+def test_pd_with_disturbance_matches_numpy(kind, amplitude, frequency):
+    # M v' = tau - F - lambda - tau_d: a positive tau_d pushes the finger back.
+    t_end = 3.0
+    res = _run_core(
+        {"sim.t_end": t_end, "disturbance.kind": kind, "disturbance.amplitude": amplitude,
+         "disturbance.frequency": frequency}
+    )
+    ref = PdModel(qs=POINTS, t_end=t_end, dt=1e-3, log_every=10, disturbance=kind,
+                  amplitude=amplitude, frequency=frequency).run()
+    _compare(res, ref)
+    undisturbed = _run_core({"sim.t_end": t_end})
+    shift = res.q[-1] - undisturbed.q[-1]
+    if kind == "constant":
+        amp = np.asarray(amplitude)
+        assert np.all(np.sign(shift[amp != 0]) == -np.sign(amp[amp != 0]))
+        assert shift[amp == 0] == pytest.approx(0.0, abs=1e-15)
+    else:
+        assert np.abs(shift).max() > 1e-6

@@ -71,7 +71,7 @@ def tracking_converges(critic: Result, pd: Result) -> Claim:
     return Claim(
         "C1",
         "Tracking errors of the NN controller converge close to zero within about 1 s",
-        f"max |e| for t >= 1 s before contact: {e_nn * 1e3:.3g} mm (band {b * 1e3:.3g} mm; "
+        f"max abs(e) for t >= 1 s before contact: {e_nn * 1e3:.3g} mm (band {b * 1e3:.3g} mm; "
         f"PD: {e_pd * 1e3:.3g} mm)",
         verdict,
     )
@@ -102,7 +102,7 @@ def pd_fails(pd: Result) -> Claim:
     return Claim(
         "C3",
         "The PD controller does not track and does not make contact",
-        f"PD max |e| for t >= 1 s before contact: {e_pd * 1e3:.3g} mm (band {b * 1e3:.3g} mm); "
+        f"PD max abs(e) for t >= 1 s before contact: {e_pd * 1e3:.3g} mm (band {b * 1e3:.3g} mm); "
         f"{_contact_summary(pd)}",
         verdict,
     )
@@ -128,7 +128,7 @@ def force_reached(critic: Result) -> Claim:
     return Claim(
         "C4",
         "With the force loop the NN controller's force reaches the desired force (Case 2)",
-        f"mean |lambda - lambda_d| over the last second: up to {rel * 100:.3g} % of lambda_d "
+        f"mean abs(lambda - lambda_d) over the last second: up to {rel * 100:.3g} % of lambda_d "
         f"(tolerance {FORCE_TOLERANCE * 100:.0f} %); {_contact_summary(critic)}",
         verdict,
     )

@@ -279,7 +279,7 @@ def report(base: Outcome, claims: list[_claims.Claim], variants: Sequence[Outcom
         "",
         "## Metrics (gripcore defaults)",
         "",
-        "`max e, approach`: the largest |q - q_d| for t >= 1 s before the first contact.",
+        "`max e, approach`: the largest abs(q - q_d) for t >= 1 s before the first contact.",
         "",
         metrics_table(base),
         "",

@@ -213,7 +213,7 @@ impl<C: Controller> ClosedLoop<C> {
 
     fn check(&self, t: f64) -> Option<Divergence> {
         let x = &self.plant_state;
-        let bad = |v: &Vector6, bound: f64| v.iter().position(|a| !(a.abs() <= bound));
+        let bad = |v: &Vector6, bound: f64| v.iter().position(|a| a.is_nan() || a.abs() > bound);
         let found = bad(&x.q, POSITION_BOUND)
             .map(|i| (i, Quantity::Position))
             .or_else(|| bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))

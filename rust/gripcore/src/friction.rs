@@ -87,6 +87,7 @@ pub(crate) fn signum0(v: f64) -> f64 {
 
 /// Friction of the six axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(clippy::large_enum_variant)] // parameters, built once: no boxing in a no_std core
 pub enum Friction {
     /// No friction: `F = 0`, `z' = 0` (`friction.model = "none"`).
     None,

@@ -95,7 +95,7 @@ impl MetricsAccumulator {
         if self.settle_pending {
             m.settling_time = o.t;
         }
-        self.settle_pending = !(e_max <= m.settling_band);
+        self.settle_pending = e_max.is_nan() || e_max > m.settling_band;
         for (i, &l) in o.lambda.iter().enumerate() {
             if l > 0.0 {
                 if let (Some(made), Some(t)) =

@@ -247,3 +247,46 @@ impl Controller for Critic {
         x.w.norm()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::pd::Pd;
+    use crate::params::Config;
+    use crate::reference::Desired;
+
+    /// With Gamma = 0, P = 0 and K = 0 the critic is the PD controller (3.49).
+    #[test]
+    fn critic_without_learning_critic_or_robust_term_is_pd() {
+        let mut cfg = Config::default();
+        (cfg.controller.Gamma, cfg.controller.P, cfg.controller.K) = (0.0, Vector6::zeros(), Vector6::zeros());
+        let p = Params::new(cfg).unwrap();
+        let (critic, pd) = (Critic::new(&p), Pd::new(&p));
+        let x = critic.initial_state();
+        for k in 0..50 {
+            let a = k as f64 * 0.37;
+            let wave = |phase: f64, scale: f64| Vector6::from_fn(|i, _| scale * libm::sin(a + phase + i as f64));
+            let m = Measurement { q: wave(0.0, 0.04), v: wave(1.0, 0.01), lambda: wave(2.0, 1.0).map(|l| l.max(0.0)) };
+            let s = Setpoint { desired: Desired { q: wave(3.0, 0.04), v: wave(4.0, 0.005), a: wave(5.0, 0.001) }, lambda_d: Vector6::repeat(0.5) };
+            let truth = Truth { z: wave(6.0, 0.1), friction: wave(7.0, 0.1) };
+            let (c1, rate) = critic.evaluate(&x, &m, &truth, &s);
+            let (c2, ()) = pd.evaluate(&(), &m, &truth, &s);
+            assert!((c1.tau - c2.tau).amax() < 1e-12);
+            assert_eq!(rate.w, Weights::zeros());
+            assert_eq!(rate.rho, Vector6::zeros());
+        }
+    }
+
+    /// The printed switching law (eps = 0) gives v = 0 at s = 0 and |v_i| = K_i |s_i| / |s|.
+    #[test]
+    fn robust_term_with_and_without_boundary_layer() {
+        let mut cfg = Config::default();
+        cfg.controller.eps = 0.0;
+        let p = Params::new(cfg).unwrap();
+        let c = Critic::new(&p);
+        assert_eq!(c.robust(&Vector6::zeros()), Vector6::zeros());
+        let s = Vector6::new(3.0, 4.0, 0.0, 0.0, 0.0, 0.0);
+        let v = c.robust(&s);
+        assert!((v[0] + 0.2 * 0.6).abs() < 1e-15 && (v[1] + 0.2 * 0.8).abs() < 1e-15);
+    }
+}
