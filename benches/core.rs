@@ -1,6 +1,7 @@
 //! criterion benches of the core: one control update, one plant RK4 step, and the whole
 //! 12 s paper Case 2 run with the critic (continuous at dt = 1 ms; sampled at 1 kHz with
 //! 10 plant substeps). `cargo bench`; divide the closed-loop times by 12 000 for a step.
+#![allow(missing_docs, clippy::expect_used)] // a bench binary: criterion macros, a known-valid config
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use gripcore::closed_loop::{ClosedLoop, Mode};

@@ -33,6 +33,13 @@ def _run_core(changes: dict) -> gripcore.Result:
         return gripcore.simulate(cfg)
 
 
+def _run_core_kind(controller: str, changes: dict) -> gripcore.Result:
+    cfg = gripcore.presets.paper_case2(controller=controller).replace_many(changes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", gripcore.GripcoreWarning)
+        return gripcore.simulate(cfg)
+
+
 def _compare(res: gripcore.Result, ref: dict) -> None:
     assert res.t.shape == ref["t"].shape
     got = {k: getattr(res, k) for k in COMPARED}
@@ -123,3 +130,30 @@ def test_pd_with_disturbance_matches_numpy(kind, amplitude, frequency):
         assert shift[amp == 0] == pytest.approx(0.0, abs=1e-15)
     else:
         assert np.abs(shift).max() > 1e-6
+
+
+def test_pid_continuous_matches_numpy():
+    # The PID's integrators join the plant state in RK4; the force integral runs only
+    # while in contact. 11 s: contact is made (about 8.7 s) and the PI force loop acts.
+    t_end = 11.0
+    res = _run_core_kind("pid", {"sim.t_end": t_end})
+    ref = PdModel(qs=POINTS, t_end=t_end, controller="pid", log_every=10).run()
+    assert (res.force > 0).any(axis=0).all()
+    _compare(res, ref)
+
+
+@pytest.mark.parametrize("controller, rate, substeps", [("pd", 200.0, 4), ("pid", 250.0, 2)])
+def test_sampled_mode_matches_numpy(controller, rate, substeps):
+    # Sampled: the controller reads the sensors every 1/rate s and its torque is held
+    # while the plant takes `substeps` RK4 steps; controller state by forward Euler.
+    t_end = 11.0
+    res = _run_core_kind(
+        controller,
+        {"sim.t_end": t_end, "sim.mode": "sampled", "sim.control_rate": rate,
+         "sim.substeps": substeps, "sim.log_every": 2},
+    )
+    ref = PdModel(qs=POINTS, t_end=t_end, controller=controller, mode="sampled",
+                  control_rate=rate, substeps=substeps, log_every=2).run()
+    assert len(res) == round(t_end * rate) // 2 + 1
+    assert (res.force > 0).any(axis=0).all()
+    _compare(res, ref)
