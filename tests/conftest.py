@@ -8,7 +8,6 @@ import warnings
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 import numpy as np  # noqa: E402
-import pytest  # noqa: E402
 
 import gripcore  # noqa: E402
 
@@ -37,9 +36,3 @@ def assert_results_identical(a, b):
     assert a.metrics.keys() == b.metrics.keys()
     for key in a.metrics:
         np.testing.assert_array_equal(a.metrics[key], b.metrics[key], err_msg=key)
-
-
-@pytest.fixture
-def short_case2():
-    """paper Case 2, pd, 2 s."""
-    return gripcore.presets.paper_case2(controller="pd").replace("sim.t_end", 2.0)

@@ -423,7 +423,7 @@ _finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
 _axis = st.one_of(_finite, st.lists(_finite, min_size=6, max_size=6))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, database=None)
 @given(ks=_axis, points=_axis, kv=_axis, dt=_finite, seed=st.integers(0, 2**63 - 1),
        kind=st.sampled_from(["critic", "pd", "pid", "exact"]))
 def test_toml_round_trip_property(ks, points, kv, dt, seed, kind):

@@ -1,9 +1,10 @@
 """The Rust core against an independent NumPy model (tests/numpy_reference.py) of
-DESIGN.md section 2: pd controller, continuous mode, RK4 on the joined state.
+DESIGN.md section 2: pd controller in continuous mode (RK4 on the joined state), plus
+the pid baseline and the sampled mode.
 
-Observed agreement (paper Case 2, 11 s, dt = 1e-3): q, z ~ 4e-16, v ~ 4e-15,
-force ~ 7e-14, tau ~ 5e-12 (the force gain Kf = 64 amplifies the force difference);
-the tolerance here is 1e-9 absolute.
+Observed agreement over 11 s runs through contact (dt = 1e-3): q, z <= 1.5e-15,
+v <= 6.3e-15, force <= 1.3e-13, tau <= 8e-12 (the force gain Kf = 64 amplifies the
+force difference). The tolerance here is 1e-9 absolute on every compared array.
 """
 
 from __future__ import annotations

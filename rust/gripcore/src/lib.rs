@@ -30,6 +30,7 @@
 //! assert!(outcome.metrics.max_tracking_error < 0.05);
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
 
 pub mod closed_loop;
 pub mod contact;
