@@ -183,7 +183,7 @@ def test_simulation_diverged_carries_partial_result():
     assert "t=0.002" in msg and "axis 0" in msg and "x1" in msg
     res = e.result
     assert isinstance(res, gripcore.Result)
-    assert res.divergence == {"t": e.t, "axis": 0, "quantity": "q"}
+    assert res.divergence == {"t": e.t, "axis": 0, "quantity": "q", "message": msg}
     # Logged up to the last good state, every array finite.
     assert len(res) == 2
     np.testing.assert_allclose(res.t, [0.0, 1e-3], rtol=0, atol=1e-18)
@@ -197,13 +197,6 @@ def test_simulation_diverged_carries_partial_result():
     assert "DIVERGED" in repr(res)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="SimulationDiverged's message (errors.py) always says \"quantity 'q' is not finite\", "
-    "but the core stops a run when |q| passes POSITION_BOUND = 1e3 m while still finite (here "
-    "q ~ 1e17 m at t = 2 ms, see the NumPy model); the core's own message ('is not finite or "
-    "beyond 1000 m', passed as divergence['message']) is dropped by the Python layer",
-)
 def test_divergence_message_is_true_when_q_passes_the_bound_while_finite():
     import math
 

@@ -29,6 +29,15 @@ VERDICTS = (REPRODUCED, PARTLY, NOT)
 FORCE_TOLERANCE = 0.05
 FORCE_TOLERANCE_PARTLY = 0.5
 
+#: The claims as the paper words them (Section IV).
+TEXTS = {
+    "C1": "Tracking errors of the NN controller converge close to zero within about 1 s",
+    "C2": "The fingers stop at contact without damaging the object (Case 1)",
+    "C3": "The PD controller does not track and does not make contact",
+    "C4": "With the force loop the NN controller's force reaches the desired force (Case 2)",
+    "C5": "Without the NN the force stays zero (Case 2, PD)",
+}
+
 
 @dataclass(frozen=True)
 class Claim:
@@ -70,7 +79,7 @@ def tracking_converges(critic: Result, pd: Result) -> Claim:
         verdict = NOT
     return Claim(
         "C1",
-        "Tracking errors of the NN controller converge close to zero within about 1 s",
+        TEXTS["C1"],
         f"max abs(e) for t >= 1 s before contact: {e_nn * 1e3:.3g} mm (band {b * 1e3:.3g} mm; "
         f"PD: {e_pd * 1e3:.3g} mm)",
         verdict,
@@ -88,7 +97,7 @@ def stops_at_contact(critic: Result) -> Claim:
         verdict = NOT
     return Claim(
         "C2",
-        "The fingers stop at contact without damaging the object (Case 1)",
+        TEXTS["C2"],
         f"{_contact_summary(critic)}; max penetration {pen * 1e3:.3g} mm (band {b * 1e3:.3g} mm)",
         verdict,
     )
@@ -101,7 +110,7 @@ def pd_fails(pd: Result) -> Claim:
     verdict = REPRODUCED if (poor and no_contact) else PARTLY if (poor or no_contact) else NOT
     return Claim(
         "C3",
-        "The PD controller does not track and does not make contact",
+        TEXTS["C3"],
         f"PD max abs(e) for t >= 1 s before contact: {e_pd * 1e3:.3g} mm (band {b * 1e3:.3g} mm); "
         f"{_contact_summary(pd)}",
         verdict,
@@ -127,7 +136,7 @@ def force_reached(critic: Result) -> Claim:
         verdict = NOT
     return Claim(
         "C4",
-        "With the force loop the NN controller's force reaches the desired force (Case 2)",
+        TEXTS["C4"],
         f"mean abs(lambda - lambda_d) over the last second: up to {rel * 100:.3g} % of lambda_d "
         f"(tolerance {FORCE_TOLERANCE * 100:.0f} %); {_contact_summary(critic)}",
         verdict,
@@ -138,20 +147,31 @@ def force_stays_zero(pd: Result) -> Claim:
     peak = float(np.max(pd.force))
     return Claim(
         "C5",
-        "Without the NN the force stays zero (Case 2, PD)",
+        TEXTS["C5"],
         f"peak force {peak:.3g} N; {_contact_summary(pd)}",
         REPRODUCED if peak == 0.0 else NOT,
     )
 
 
+#: Each claim: the runs it reads, as (case, controller), and how it is judged.
+SPECS = (
+    ("C1", (("case1", "critic"), ("case1", "pd")), tracking_converges),
+    ("C2", (("case1", "critic"),), stops_at_contact),
+    ("C3", (("case1", "pd"),), pd_fails),
+    ("C4", (("case2", "critic"),), force_reached),
+    ("C5", (("case2", "pd"),), force_stays_zero),
+)
+
+
 def evaluate(runs: Mapping[tuple[str, str], Result]) -> list[Claim]:
-    """All claims from ``runs[(case, controller)]`` with cases ``"case1"``, ``"case2"``
-    and controllers ``"critic"``, ``"pd"``."""
-    c1, c2 = "case1", "case2"
-    return [
-        tracking_converges(runs[c1, "critic"], runs[c1, "pd"]),
-        stops_at_contact(runs[c1, "critic"]),
-        pd_fails(runs[c1, "pd"]),
-        force_reached(runs[c2, "critic"]),
-        force_stays_zero(runs[c2, "pd"]),
-    ]
+    """All claims from ``runs[(case, controller)]`` (cases ``"case1"``, ``"case2"``;
+    controllers ``"critic"``, ``"pd"``). A claim whose runs are missing (diverged) is
+    ``"n/a"``."""
+    out = []
+    for key, needed, judge in SPECS:
+        missing = [f"{case} {ctrl}" for case, ctrl in needed if (case, ctrl) not in runs]
+        if missing:
+            out.append(Claim(key, TEXTS[key], "no result: " + ", ".join(missing) + " diverged", "n/a"))
+        else:
+            out.append(judge(*(runs[k] for k in needed)))
+    return out

@@ -39,16 +39,24 @@ class SimulationDiverged(RuntimeError):
             (``None`` if none could be built).
     """
 
-    def __init__(self, t: float, axis: int, quantity: str, result: Result | None = None) -> None:
+    def __init__(
+        self,
+        t: float,
+        axis: int,
+        quantity: str,
+        result: Result | None = None,
+        message: str | None = None,
+    ) -> None:
         self.t = float(t)
         self.axis = int(axis)
         self.quantity = str(quantity)
         self.result = result
-        super().__init__(
+        self.message = message or (
             f"simulation diverged at t={self.t:g} s on axis {self.axis} "
-            f"({axis_name(self.axis)}): quantity {self.quantity!r} is not finite"
+            f"({axis_name(self.axis)}): {self.quantity} is not finite"
         )
+        super().__init__(self.message)
 
     def __reduce__(self) -> tuple[Any, ...]:
         # Keep the attributes when pickled (e.g. across processes in a sweep).
-        return (type(self), (self.t, self.axis, self.quantity, self.result))
+        return (type(self), (self.t, self.axis, self.quantity, self.result, self.message))

@@ -66,11 +66,11 @@ VARIANTS = (
 SENSITIVITY = (
     Variant("kappa = 0 (no leakage)", "the paper's -Gamma W term pins W near phi s^T", {}, {"controller.kappa": 0.0}),
     Variant("kappa = 0, Gamma = 1e6", "leakage off and a learning rate that moves W on the task's scale", {}, {"controller.kappa": 0.0, "controller.Gamma": 1e6}),
-    Variant("Gamma = 1e4", "a faster learning rate with the paper's leakage", {}, {"controller.Gamma": 1e4}),
+    Variant("Gamma = 1e4", "a faster learning rate with the paper's leakage; the leakage rate kappa Gamma = 1e4/s needs dt = 1e-4 s", {}, {"controller.Gamma": 1e4, "sim.dt": 1e-4, "sim.log_every": 100}),
     Variant("K = 0 (no robust term)", "the NN and critic alone", {}, {"controller.K": 0.0}),
     Variant("K = 2 N", "a robust gain ten times the friction bound", {}, {"controller.K": 2.0}),
     Variant("P = 0 (no critic signal)", "R = rho = 0", {}, {"controller.P": 0.0}),
-    Variant("eps = 0 (printed switching law)", "v = -K s/|s| (E6)", {}, {"controller.eps": 0.0}),
+    Variant("eps = 0 (printed switching law)", "v = -K s / norm(s) (E6)", {}, {"controller.eps": 0.0}),
     Variant("basis = tanh", "a saturating basis", {}, {"controller.basis": "tanh"}),
     Variant("z_source = observer", "z from a LuGre observer instead of the plant (E8)", {}, {"controller.z_source": "observer"}),
     Variant("reference = min_jerk", "a smooth path instead of the velocity step at t = 0", {"reference.kind": "min_jerk"}),
@@ -197,22 +197,8 @@ def metrics_table(outcome: Outcome) -> str:
     return _table(header, rows)
 
 
-def variant_claims(outcome: Outcome) -> list[_claims.Claim] | None:
-    needed = [(c, k) for c in CASES for k in ("critic", "pd")]
-    if any(key in outcome.diverged for key in needed):
-        return None
-    return _claims.evaluate(outcome.results)
-
-
 def claims_matrix(outcomes: Sequence[Outcome]) -> str:
-    rows = []
-    for o in outcomes:
-        cl = variant_claims(o)
-        if cl is None:
-            which = ", ".join(f"{c} {k}" for c, k in o.diverged)
-            rows.append([o.variant.label] + [f"diverged ({which})"] * 5)
-        else:
-            rows.append([o.variant.label] + [c.verdict for c in cl])
+    rows = [[o.variant.label] + [c.verdict for c in _claims.evaluate(o.results)] for o in outcomes]
     return _table(["variant", "C1 tracking", "C2 contact, no damage", "C3 PD fails",
                    "C4 force reached", "C5 PD force zero"], rows)
 

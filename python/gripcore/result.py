@@ -69,7 +69,7 @@ class Result:
         weights_norm: Frobenius norm of the NN weights ``W``, ``(n,)``.
         metrics: scalars as float, per-axis values as numpy arrays of 6.
         config: the :class:`~gripcore.config.Config` that was run.
-        divergence: ``None``, or ``{"t", "axis", "quantity"}`` if the run diverged.
+        divergence: ``None``, or ``{"t", "axis", "quantity", "message"}`` if the run diverged.
         warnings: the core's warnings for this run.
     """
 
@@ -126,7 +126,12 @@ class Result:
         self.divergence: dict[str, Any] | None = (
             None
             if div is None
-            else {"t": float(div["t"]), "axis": int(div["axis"]), "quantity": str(div["quantity"])}
+            else {
+                "t": float(div["t"]),
+                "axis": int(div["axis"]),
+                "quantity": str(div["quantity"]),
+                "message": str(div.get("message", "")),
+            }
         )
         self.warnings: tuple[str, ...] = tuple(str(w) for w in data.get("warnings") or ())
 

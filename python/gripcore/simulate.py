@@ -30,7 +30,7 @@ def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
         warnings.warn(msg, GripcoreWarning, stacklevel=stacklevel + 1)
     if res.divergence is not None:
         d = res.divergence
-        raise SimulationDiverged(d["t"], d["axis"], d["quantity"], result=res)
+        raise SimulationDiverged(d["t"], d["axis"], d["quantity"], result=res, message=d.get("message"))
     return res
 
 

@@ -9,7 +9,7 @@
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Measurement, Setpoint, Truth};
 use crate::disturbance::{Draw, Environment};
-use crate::error::{Divergence, Quantity};
+use crate::error::{Divergence, Quantity, Reason};
 use crate::integrate::{rk4_with_k1, State};
 use crate::log::{Record, Sink};
 use crate::metrics::{Metrics, MetricsAccumulator, Observation};
@@ -224,7 +224,13 @@ impl<C: Controller> ClosedLoop<C> {
                     .first_non_finite()
                     .map(|i| (i % crate::AXES, Quantity::Controller))
             });
-        found.map(|(axis, quantity)| Divergence { t, axis, quantity })
+        found.map(|(axis, quantity)| {
+            let finite = match quantity {
+                Quantity::Position => x.q.get(axis).is_some_and(|q| q.is_finite()),
+                _ => false,
+            };
+            Divergence { t, axis, quantity, reason: if finite { Reason::OutOfBounds } else { Reason::NotFinite } }
+        })
     }
 
     /// Run to the end (or until `keep_going` returns false, polled every [`POLL_EVERY`]

@@ -57,6 +57,15 @@ impl Quantity {
     }
 }
 
+/// Why a quantity counts as diverged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reason {
+    /// NaN or infinite.
+    NotFinite,
+    /// Finite, but a position beyond [`crate::closed_loop::POSITION_BOUND`].
+    OutOfBounds,
+}
+
 /// The run stopped because the state became non-finite or absurd, at time `t` on `axis`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Divergence {
@@ -66,19 +75,18 @@ pub struct Divergence {
     pub axis: usize,
     /// The quantity that went bad.
     pub quantity: Quantity,
+    /// How.
+    pub reason: Reason,
 }
+
 
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let axis = crate::AXIS_NAMES.get(self.axis).copied().unwrap_or("?");
-        write!(
-            f,
-            "simulation diverged at t={} s on axis {} ({}): {} is not finite or beyond {} m",
-            self.t,
-            self.axis,
-            axis,
-            self.quantity.name(),
-            crate::closed_loop::POSITION_BOUND
-        )
+        write!(f, "simulation diverged at t={} s on axis {} ({}): {} ", self.t, self.axis, axis, self.quantity.name())?;
+        match self.reason {
+            Reason::NotFinite => write!(f, "is not finite"),
+            Reason::OutOfBounds => write!(f, "is beyond {} m", crate::closed_loop::POSITION_BOUND),
+        }
     }
 }

@@ -46,8 +46,9 @@ impl fmt::Display for Warning {
 }
 
 /// The loop's fastest time constant, estimated per axis from its linearisation: the
-/// damping rate `(Kv + sigma1 + fv + K / eps) / M` and the contact stiffness frequency
-/// `sqrt((ks (1 + Kf) + Kv Lambda) / M)`.
+/// damping rate `(Kv + sigma1 + fv + K / eps) / M`, the contact stiffness frequency
+/// `sqrt((ks (1 + Kf) + Kv Lambda) / M)`, and for the critic the leakage rate
+/// `kappa Gamma` of (3.26).
 pub fn fastest_time_constant(p: &Params) -> f64 {
     let c = p.config();
     let k = &c.controller;
@@ -63,7 +64,8 @@ pub fn fastest_time_constant(p: &Params) -> f64 {
     let rate = damping
         .component_div(&mass)
         .zip_map(&stiffness.component_div(&mass), |d, s| d.max(libm::sqrt(s)));
-    1.0 / rate.max()
+    let leakage = if k.kind == ControllerKind::Critic { k.kappa * k.Gamma } else { 0.0 };
+    1.0 / rate.max().max(leakage)
 }
 
 /// The warnings a run's parameters deserve, at most one of each kind.
