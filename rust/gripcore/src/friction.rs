@@ -1,7 +1,7 @@
 //! LuGre friction per axis: (3.2), (3.3) with the errata E2 (sign) and E3 (velocity in the
 //! Stribeck exponent).
 
-use crate::Vector6;
+use crate::{Real, Vector6};
 
 /// Which sign the bristle term takes in the dynamics (erratum E2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,29 +16,43 @@ pub enum FrictionSign {
 
 /// LuGre parameters of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LugreAxis {
+pub struct LugreAxis<T: Real = f64> {
     /// Bristle stiffness `sigma0`, N/m.
-    pub sigma0: f64,
+    pub sigma0: T,
     /// Bristle damping `sigma1`, N s/m.
-    pub sigma1: f64,
+    pub sigma1: T,
     /// Viscous coefficient `fv`, N s/m.
-    pub fv: f64,
+    pub fv: T,
     /// Coulomb level `fc`, N.
-    pub fc: f64,
+    pub fc: T,
     /// Static (stiction) level `fs`, N.
-    pub fs: f64,
+    pub fs: T,
     /// Stribeck velocity `vs`, m/s.
-    pub vs: f64,
+    pub vs: T,
+}
+
+impl<T: Real> LugreAxis<T> {
+    /// `g(v) = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3), m.
+    #[inline]
+    pub fn g(&self, v: T) -> T {
+        let x = v / self.vs;
+        (self.fc + (self.fs - self.fc) * (-x * x).exp()) / self.sigma0
+    }
+
+    /// Bristle rate `z' = v - |v| z / g(v)` (3.2), m/s.
+    #[inline]
+    pub fn bristle_rate(&self, v: T, z: T) -> T {
+        v - v.abs() / self.g(v) * z
+    }
+
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> LugreAxis<U> {
+        let c = |x: T| U::of(x.to_f64());
+        LugreAxis { sigma0: c(self.sigma0), sigma1: c(self.sigma1), fv: c(self.fv), fc: c(self.fc), fs: c(self.fs), vs: c(self.vs) }
+    }
 }
 
 impl LugreAxis {
-    /// `g(v) = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3), m.
-    #[inline]
-    pub fn g(&self, v: f64) -> f64 {
-        let x = v / self.vs;
-        (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x)) / self.sigma0
-    }
-
     /// The Stribeck curve, the steady-state friction at constant velocity:
     /// `(fc + (fs - fc) exp(-(v/vs)^2)) sgn(v) + fv v`, N.
     pub fn stribeck(&self, v: f64) -> f64 {
@@ -54,12 +68,6 @@ impl LugreAxis {
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
-    }
-
-    /// Bristle rate `z' = v - |v| z / g(v)` (3.2), m/s.
-    #[inline]
-    pub fn bristle_rate(&self, v: f64, z: f64) -> f64 {
-        v - libm::fabs(v) / self.g(v) * z
     }
 
     #[inline]

@@ -40,7 +40,6 @@ pub mod error;
 pub mod friction;
 pub mod integrate;
 pub mod log;
-mod math;
 pub mod metrics;
 pub mod params;
 pub mod plant;
@@ -49,6 +48,45 @@ pub mod warnings;
 
 /// A per-axis quantity: one value for each of the six axes `x1, y1, x2, y2, x3, y3`.
 pub type Vector6 = nalgebra::SVector<f64, 6>;
+
+/// A per-axis quantity in the scalar `T` (the controllers run in `f32` or `f64`).
+pub type Vec6<T> = nalgebra::SVector<T, 6>;
+
+/// The scalar a controller computes in: `f64` (the simulator) or `f32` (small firmware).
+pub trait Real: nalgebra::RealField + Copy {
+    /// From an `f64` (rounded for `f32`).
+    fn of(x: f64) -> Self;
+    /// To an `f64` (exact).
+    fn to_f64(self) -> f64;
+}
+
+impl Real for f64 {
+    #[inline]
+    fn of(x: f64) -> Self {
+        x
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+impl Real for f32 {
+    #[inline]
+    fn of(x: f64) -> Self {
+        x as f32
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+/// A per-axis `f64` vector in another scalar.
+#[inline]
+pub fn cast6<T: Real>(v: &Vector6) -> Vec6<T> {
+    v.map(T::of)
+}
 
 /// Number of axes: three fingers, each moving in its x-y plane.
 pub const AXES: usize = 6;

@@ -1,7 +1,7 @@
 //! Reference trajectories: the paper's straight line at constant speed and a minimum-jerk
 //! alternative, each from `start` to `end` in `duration` seconds and then holding `end`.
 
-use crate::Vector6;
+use crate::{Real, Vec6, Vector6};
 
 /// The reference's shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -14,13 +14,20 @@ pub enum ReferenceKind {
 
 /// A desired position, velocity and acceleration per axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Desired {
+pub struct Desired<T: Real = f64> {
     /// `q_d`, m.
-    pub q: Vector6,
+    pub q: Vec6<T>,
     /// `v_d`, m/s.
-    pub v: Vector6,
+    pub v: Vec6<T>,
     /// `a_d`, m/s^2.
-    pub a: Vector6,
+    pub a: Vec6<T>,
+}
+
+impl Desired<f64> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> Desired<U> {
+        Desired { q: crate::cast6(&self.q), v: crate::cast6(&self.v), a: crate::cast6(&self.a) }
+    }
 }
 
 /// A validated reference path.

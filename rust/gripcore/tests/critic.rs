@@ -1,5 +1,5 @@
 //! The adaptive critic controller in closed loop: boundedness (Theorem 3.1, numerically).
-#![allow(clippy::indexing_slicing)] // test helpers index logs they just filled
+#![allow(clippy::indexing_slicing, clippy::unwrap_used)] // test helpers: known-valid configs, logs they just filled
 
 use gripcore::closed_loop::ClosedLoop;
 use gripcore::control::critic::Critic;

@@ -1,5 +1,5 @@
 //! Closed-loop physics against closed-form solutions and convergence orders.
-#![allow(clippy::indexing_slicing)] // test helpers index logs they just filled
+#![allow(clippy::indexing_slicing, clippy::unwrap_used)] // test helpers: known-valid configs, logs they just filled
 
 use gripcore::closed_loop::{ClosedLoop, Mode};
 use gripcore::control::critic::Critic;

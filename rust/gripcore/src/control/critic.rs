@@ -13,21 +13,21 @@
 //! ```
 
 use super::observer::LugreObserver;
-use super::{Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
+use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::integrate::State;
 use crate::params::Params;
-use crate::Vector6;
+use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
 
 /// Width of the NN input `h = [v, v_d, e', z_hat]`.
 pub const INPUTS: usize = 24;
 
 /// NN input vector `h`.
-pub type Input = SVector<f64, INPUTS>;
+pub type Input<T = f64> = SVector<T, INPUTS>;
 /// Action NN weights `W` (24 x 6).
-pub type Weights = SMatrix<f64, INPUTS, 6>;
+pub type Weights<T = f64> = SMatrix<T, INPUTS, 6>;
 /// The critic's design matrix `B` (6 x 24), `hbar = B h`.
-pub type DesignMatrix = SMatrix<f64, 6, INPUTS>;
+pub type DesignMatrix<T = f64> = SMatrix<T, 6, INPUTS>;
 
 /// The basis `phi` of the action NN (3.21).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,10 +43,10 @@ pub enum Basis {
 impl Basis {
     /// `phi(h)`.
     #[inline]
-    pub fn apply(self, h: &Input) -> Input {
+    pub fn apply<T: Real>(self, h: &Input<T>) -> Input<T> {
         match self {
             Basis::Identity => *h,
-            Basis::Tanh => h.map(crate::math::tanh),
+            Basis::Tanh => h.map(|x| x.tanh()),
             Basis::Sigmoid => h.map(logistic),
         }
     }
@@ -65,15 +65,15 @@ pub enum ZSource {
 
 /// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
 #[inline]
-pub fn logistic(x: f64) -> f64 {
-    1.0 / (1.0 + crate::math::exp(-x))
+pub fn logistic<T: Real>(x: T) -> T {
+    T::one() / (T::one() + (-x).exp())
 }
 
 /// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.
 #[inline]
-pub fn logistic_slope(x: f64) -> f64 {
+pub fn logistic_slope<T: Real>(x: T) -> T {
     let s = logistic(x);
-    s * (1.0 - s)
+    s * (T::one() - s)
 }
 
 /// The default `B`: `hbar = v`, each axis's own velocity, so `sigma'(hbar)` is near its
@@ -86,40 +86,58 @@ pub fn default_design_matrix() -> DesignMatrix {
 
 /// Critic parameters (validated).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CriticParams {
+pub struct CriticParams<T: Real = f64> {
     /// Learning rate `Gamma` (scalar multiple of identity).
-    pub gamma: f64,
+    pub gamma: T,
     /// Critic gain `P` (diagonal).
-    pub p: Vector6,
+    pub p: Vec6<T>,
     /// Design matrix `B`.
-    pub b: DesignMatrix,
+    pub b: DesignMatrix<T>,
     /// Robust gain `K` (diagonal).
-    pub k: Vector6,
+    pub k: Vec6<T>,
     /// Boundary layer `eps` of the robust term, m/s (E6; 0 is the printed law).
-    pub eps: f64,
+    pub eps: T,
     /// Leakage `kappa` of the weight update (paper: 1).
-    pub kappa: f64,
+    pub kappa: T,
     /// Basis `phi`.
     pub basis: Basis,
     /// Source of `z` in `h`.
     pub z_source: ZSource,
     /// Observer used when `z_source` is `Observer`.
-    pub observer: LugreObserver,
+    pub observer: LugreObserver<T>,
+}
+
+impl<T: Real> CriticParams<T> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> CriticParams<U> {
+        let c = |x: T| U::of(x.to_f64());
+        CriticParams {
+            gamma: c(self.gamma),
+            p: recast(&self.p),
+            b: self.b.map(c),
+            k: recast(&self.k),
+            eps: c(self.eps),
+            kappa: c(self.kappa),
+            basis: self.basis,
+            z_source: self.z_source,
+            observer: self.observer.cast(),
+        }
+    }
 }
 
 /// The critic controller's state: weights `W`, auxiliary critic signal `rho`, and the
 /// observer's `z_hat`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CriticState {
+pub struct CriticState<T: Real = f64> {
     /// Action NN weights `W`.
-    pub w: Weights,
+    pub w: Weights<T>,
     /// Auxiliary critic signal `rho` (3.29).
-    pub rho: Vector6,
+    pub rho: Vec6<T>,
     /// Observer estimate of `z`.
-    pub z_hat: Vector6,
+    pub z_hat: Vec6<T>,
 }
 
-impl State for CriticState {
+impl<T: Real> State for CriticState<T> {
     #[inline]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         CriticState {
@@ -143,67 +161,58 @@ impl State for CriticState {
 
 /// The adaptive critic NN hybrid position/force controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Critic {
+pub struct Critic<T: Real = f64> {
     /// `Kv`, `Lambda`.
-    pub gains: PositionGains,
+    pub gains: PositionGains<T>,
     /// `M^-1` per axis.
-    pub inv_mass: Vector6,
+    pub inv_mass: Vec6<T>,
     /// The force loop.
-    pub force: ForceLoop,
+    pub force: ForceLoop<T>,
     /// NN, critic and robust-term parameters.
-    pub params: CriticParams,
+    pub params: CriticParams<T>,
 }
 
 impl Critic {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
-        Critic {
-            gains: c.gains,
-            inv_mass: p.plant().mass.map(|m| 1.0 / m),
-            force: p.force_loop(),
-            params: c.critic,
-        }
+        Critic { gains: c.gains, inv_mass: p.plant().mass.map(|m| 1.0 / m), force: p.force_loop(), params: c.critic }
+    }
+}
+
+impl<T: Real> Critic<T> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> Critic<U> {
+        Critic { gains: self.gains.cast(), inv_mass: recast(&self.inv_mass), force: self.force.cast(), params: self.params.cast() }
     }
 
     /// The robust term (3.28) with boundary layer: `-K s / (|s| + eps)`, and 0 at `s = 0`.
     #[inline]
-    fn robust(&self, s: &Vector6) -> Vector6 {
-        let norm = s.norm();
-        let denom = norm + self.params.eps;
-        if denom > 0.0 {
+    fn robust(&self, s: &Vec6<T>) -> Vec6<T> {
+        let denom = s.norm() + self.params.eps;
+        if denom > T::zero() {
             -self.params.k.component_mul(s) / denom
         } else {
-            Vector6::zeros()
+            Vec6::zeros()
         }
     }
 }
 
-impl Controller for Critic {
-    type State = CriticState;
+impl<T: Real> Controller<T> for Critic<T> {
+    type State = CriticState<T>;
 
-    fn initial_state(&self) -> CriticState {
-        CriticState {
-            w: Weights::zeros(),
-            rho: Vector6::zeros(),
-            z_hat: Vector6::zeros(),
-        }
+    fn initial_state(&self) -> CriticState<T> {
+        CriticState { w: Weights::zeros(), rho: Vec6::zeros(), z_hat: Vec6::zeros() }
     }
 
     #[inline]
-    fn evaluate(
-        &self,
-        x: &CriticState,
-        m: &Measurement,
-        truth: &Truth,
-        sp: &Setpoint,
-    ) -> (Command, CriticState) {
+    fn evaluate(&self, x: &CriticState<T>, m: &Measurement<T>, truth: &Truth<T>, sp: &Setpoint<T>) -> (Command<T>, CriticState<T>) {
         let cp = &self.params;
         let err = self.gains.errors(m, sp);
         let z_hat = match cp.z_source {
             ZSource::True => truth.z,
             ZSource::Observer => x.z_hat,
-            ZSource::Zero => Vector6::zeros(),
+            ZSource::Zero => Vec6::zeros(),
         };
         let mut h = Input::zeros();
         h.fixed_rows_mut::<6>(0).copy_from(&m.v);
@@ -222,7 +231,10 @@ impl Controller for Critic {
         let robust = self.robust(&s); // (3.28)
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
         let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat); // (3.24)
-        let w_dot = (phi * s.transpose() - x.w * cp.kappa) * cp.gamma; // (3.26)
+        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
+        let mut w_dot = phi * s.transpose();
+        let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
+        w_dot.zip_apply(&x.w, |wd, w| *wd = gamma * *wd - leak * w);
         let rho_dot = -cp
             .p
             .component_mul(&slope)
@@ -231,7 +243,7 @@ impl Controller for Critic {
             .component_mul(&err.r); // (3.29)
         let z_hat_dot = match cp.z_source {
             ZSource::Observer => cp.observer.rate(&m.v, &x.z_hat),
-            _ => Vector6::zeros(),
+            _ => Vec6::zeros(),
         };
         (
             cmd,
@@ -243,8 +255,8 @@ impl Controller for Critic {
         )
     }
 
-    fn weights_norm(&self, x: &CriticState) -> f64 {
-        x.w.norm()
+    fn weights_norm(&self, x: &CriticState<T>) -> f64 {
+        x.w.norm().to_f64()
     }
 }
 
@@ -254,6 +266,7 @@ mod tests {
     use crate::control::pd::Pd;
     use crate::params::Config;
     use crate::reference::Desired;
+    use crate::Vector6;
 
     /// With Gamma = 0, P = 0 and K = 0 the critic is the PD controller (3.49).
     #[test]

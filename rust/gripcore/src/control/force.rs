@@ -1,6 +1,7 @@
 //! The force loop of (3.24) / (3.49): `tau_f = lambda_d + Kf (lambda_d - lambda)`, gated.
 
-use crate::Vector6;
+use super::recast;
+use crate::{Real, Vec6};
 
 /// When the force loop acts on an axis (erratum E7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -15,33 +16,38 @@ pub enum ForceGate {
 
 /// Proportional force loop with its gate.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ForceLoop {
+pub struct ForceLoop<T: Real = f64> {
     /// Force gain `Kf` per axis.
-    pub kf: Vector6,
+    pub kf: Vec6<T>,
     /// Gate.
     pub gate: ForceGate,
 }
 
-impl ForceLoop {
+impl<T: Real> ForceLoop<T> {
     /// 1 where the loop acts on the axis, 0 where it does not.
     #[inline]
-    pub fn active(&self, lambda: &Vector6) -> Vector6 {
+    pub fn active(&self, lambda: &Vec6<T>) -> Vec6<T> {
         match self.gate {
-            ForceGate::Always => Vector6::repeat(1.0),
-            ForceGate::Off => Vector6::zeros(),
-            ForceGate::Contact => lambda.map(|l| if l > 0.0 { 1.0 } else { 0.0 }),
+            ForceGate::Always => Vec6::repeat(T::one()),
+            ForceGate::Off => Vec6::zeros(),
+            ForceGate::Contact => lambda.map(|l| if l > T::zero() { T::one() } else { T::zero() }),
         }
     }
 
     /// Force error `lambda_e = lambda_d - lambda`.
     #[inline]
-    pub fn error(lambda: &Vector6, lambda_d: &Vector6) -> Vector6 {
+    pub fn error(lambda: &Vec6<T>, lambda_d: &Vec6<T>) -> Vec6<T> {
         lambda_d - lambda
+    }
+
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> ForceLoop<U> {
+        ForceLoop { kf: recast(&self.kf), gate: self.gate }
     }
 
     /// `tau_f = gate * (lambda_d + Kf lambda_e)`, N.
     #[inline]
-    pub fn torque(&self, lambda: &Vector6, lambda_d: &Vector6) -> Vector6 {
+    pub fn torque(&self, lambda: &Vec6<T>, lambda_d: &Vec6<T>) -> Vec6<T> {
         let lambda_e = Self::error(lambda, lambda_d);
         (lambda_d + self.kf.component_mul(&lambda_e)).component_mul(&self.active(lambda))
     }
@@ -50,6 +56,7 @@ impl ForceLoop {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Vector6;
 
     #[test]
     fn gate_decides_where_the_force_loop_acts() {

@@ -2,20 +2,25 @@
 //! `z_hat' = v - |v| z_hat / g_nom(v)`, with the controller's nominal friction parameters.
 
 use crate::friction::LugreAxis;
-use crate::Vector6;
+use crate::{Real, Vec6};
 
 /// The observer, one nominal LuGre axis per axis (only `sigma0`, `fc`, `fs`, `vs` matter).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LugreObserver {
+pub struct LugreObserver<T: Real = f64> {
     /// Nominal friction parameters.
-    pub nominal: [LugreAxis; crate::AXES],
+    pub nominal: [LugreAxis<T>; crate::AXES],
 }
 
-impl LugreObserver {
+impl<T: Real> LugreObserver<T> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> LugreObserver<U> {
+        LugreObserver { nominal: self.nominal.map(|a| a.cast()) }
+    }
+
     /// `z_hat'` from the measured velocity and the current estimate.
     #[inline]
-    pub fn rate(&self, v: &Vector6, z_hat: &Vector6) -> Vector6 {
-        let mut out = Vector6::zeros();
+    pub fn rate(&self, v: &Vec6<T>, z_hat: &Vec6<T>) -> Vec6<T> {
+        let mut out = Vec6::zeros();
         for (o, (p, (&vi, &zi))) in out
             .iter_mut()
             .zip(self.nominal.iter().zip(v.iter().zip(z_hat.iter())))
@@ -30,6 +35,7 @@ impl LugreObserver {
 mod tests {
     use super::*;
     use crate::integrate::rk4;
+    use crate::Vector6;
 
     /// With the plant's own parameters the observer's error obeys `d' = -|v| / g(v) d`
     /// exactly (z' is linear in z), so `d(T) = d(0) exp(-integral |v|/g dt)`: it converges.

@@ -2,43 +2,41 @@
 
 use super::{Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::params::Params;
-use crate::Vector6;
+use crate::{Real, Vec6};
 
 /// The hybrid PD / proportional force controller, the paper's baseline.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pd {
+pub struct Pd<T: Real = f64> {
     /// `Kv`, `Lambda`.
-    pub gains: PositionGains,
+    pub gains: PositionGains<T>,
     /// The force loop.
-    pub force: ForceLoop,
+    pub force: ForceLoop<T>,
 }
 
 impl Pd {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
-        Pd {
-            gains: p.controller().gains,
-            force: p.force_loop(),
-        }
+        Pd { gains: p.controller().gains, force: p.force_loop() }
     }
 }
 
-impl Controller for Pd {
+impl<T: Real> Pd<T> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> Pd<U> {
+        Pd { gains: self.gains.cast(), force: self.force.cast() }
+    }
+}
+
+impl<T: Real> Controller<T> for Pd<T> {
     type State = ();
 
     fn initial_state(&self) {}
 
     #[inline]
-    fn evaluate(&self, _: &(), m: &Measurement, _: &Truth, s: &Setpoint) -> (Command, ()) {
+    fn evaluate(&self, _: &(), m: &Measurement<T>, _: &Truth<T>, s: &Setpoint<T>) -> (Command<T>, ()) {
         let err = self.gains.errors(m, s);
-        let z = Vector6::zeros();
-        let cmd = Command::from_parts(
-            self.gains.pd(&err.r),
-            z,
-            z,
-            self.force.torque(&m.lambda, &s.lambda_d),
-            z,
-        );
+        let z = Vec6::zeros();
+        let cmd = Command::from_parts(self.gains.pd(&err.r), z, z, self.force.torque(&m.lambda, &s.lambda_d), z);
         (cmd, ())
     }
 }

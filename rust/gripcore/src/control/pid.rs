@@ -2,62 +2,54 @@
 //! `tau = -Kv r - Ki integral(r) + gate (lambda_d + Kf lambda_e + Kfi integral(lambda_e))`.
 //! The force integral runs only while the gate is open (no wind-up before contact).
 
-use super::{Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
+use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::params::Params;
-use crate::Vector6;
+use crate::{Real, Vec6};
 
 /// The hybrid PID / PI-force controller. State: `(integral of r, integral of lambda_e)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pid {
+pub struct Pid<T: Real = f64> {
     /// `Kv`, `Lambda`.
-    pub gains: PositionGains,
+    pub gains: PositionGains<T>,
     /// Integral gain on `r`, `Ki`.
-    pub ki: Vector6,
+    pub ki: Vec6<T>,
     /// Integral gain on the force error, `Kfi`.
-    pub kfi: Vector6,
+    pub kfi: Vec6<T>,
     /// The proportional force loop and its gate.
-    pub force: ForceLoop,
+    pub force: ForceLoop<T>,
 }
 
 impl Pid {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
-        Pid {
-            gains: c.gains,
-            ki: c.ki,
-            kfi: c.kfi,
-            force: p.force_loop(),
-        }
+        Pid { gains: c.gains, ki: c.ki, kfi: c.kfi, force: p.force_loop() }
     }
 }
 
-impl Controller for Pid {
-    type State = (Vector6, Vector6);
+impl<T: Real> Pid<T> {
+    /// In another scalar.
+    pub fn cast<U: Real>(&self) -> Pid<U> {
+        Pid { gains: self.gains.cast(), ki: recast(&self.ki), kfi: recast(&self.kfi), force: self.force.cast() }
+    }
+}
+
+impl<T: Real> Controller<T> for Pid<T> {
+    type State = (Vec6<T>, Vec6<T>);
 
     fn initial_state(&self) -> Self::State {
-        (Vector6::zeros(), Vector6::zeros())
+        (Vec6::zeros(), Vec6::zeros())
     }
 
     #[inline]
-    fn evaluate(
-        &self,
-        x: &Self::State,
-        m: &Measurement,
-        _: &Truth,
-        s: &Setpoint,
-    ) -> (Command, Self::State) {
+    fn evaluate(&self, x: &Self::State, m: &Measurement<T>, _: &Truth<T>, s: &Setpoint<T>) -> (Command<T>, Self::State) {
         let (int_r, int_le) = x;
         let err = self.gains.errors(m, s);
         let pd = self.gains.pd(&err.r) - self.ki.component_mul(int_r);
         let gate = self.force.active(&m.lambda);
         let lambda_e = ForceLoop::error(&m.lambda, &s.lambda_d);
-        let force = self.force.torque(&m.lambda, &s.lambda_d)
-            + self.kfi.component_mul(int_le).component_mul(&gate);
-        let z = Vector6::zeros();
-        (
-            Command::from_parts(pd, z, z, force, z),
-            (err.r, lambda_e.component_mul(&gate)),
-        )
+        let force = self.force.torque(&m.lambda, &s.lambda_d) + self.kfi.component_mul(int_le).component_mul(&gate);
+        let z = Vec6::zeros();
+        (Command::from_parts(pd, z, z, force, z), (err.r, lambda_e.component_mul(&gate)))
     }
 }

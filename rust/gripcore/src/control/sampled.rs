@@ -4,32 +4,31 @@
 
 use super::{Command, Controller, Measurement, Setpoint, Truth};
 use crate::integrate::State;
+use crate::Real;
+use core::marker::PhantomData;
 
-/// A controller with its state, stepped at a fixed period.
+/// A controller with its state, stepped at a fixed period, computing in `T`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SampledController<C: Controller> {
+pub struct SampledController<C: Controller<T>, T: Real = f64> {
     /// The controller (parameters only).
     pub controller: C,
     /// Its state.
     pub state: C::State,
     /// The control period, s.
     pub period: f64,
+    scalar: PhantomData<T>,
 }
 
-impl<C: Controller> SampledController<C> {
+impl<C: Controller<T>, T: Real> SampledController<C, T> {
     /// A controller at its initial state, updated every `period` seconds.
     pub fn new(controller: C, period: f64) -> Self {
         let state = controller.initial_state();
-        SampledController {
-            controller,
-            state,
-            period,
-        }
+        SampledController { controller, state, period, scalar: PhantomData }
     }
 
     /// One tick: the command to hold for the next period. Never fails, never allocates.
     #[inline]
-    pub fn update(&mut self, m: &Measurement, truth: &Truth, s: &Setpoint) -> Command {
+    pub fn update(&mut self, m: &Measurement<T>, truth: &Truth<T>, s: &Setpoint<T>) -> Command<T> {
         let (cmd, rate) = self.controller.evaluate(&self.state, m, truth, s);
         self.state = self.state.axpy(self.period, &rate);
         cmd
