@@ -9,9 +9,7 @@
 //! printed paper (the errata E1-E8 of the design document) a switch keeps the printed
 //! variant runnable.
 //!
-//! The crate is `no_std` unless its `std` feature is on (the default). Every type in a
-//! control step has a fixed size; a step never allocates and cannot fail once its
-//! parameters have been validated by [`params::Params::new`].
+//! ## Simulating
 //!
 //! ```
 //! use gripcore::control::ControllerKind;
@@ -29,6 +27,52 @@
 //! assert!(outcome.divergence.is_none());
 //! assert!(outcome.metrics.max_tracking_error < 0.05);
 //! ```
+//!
+//! ## Embedding gripcore
+//!
+//! Depend on the crate with `default-features = false`: it is then `no_std` (nalgebra
+//! fixed-size types, `libm` for the elementary functions) and has no heap at all; the
+//! `std` feature only adds the heap-backed [`log::Log`]. Validate the parameters once with
+//! [`params::Params::new`]; build the controller once; then every tick read the sensors
+//! and call [`control::sampled::SampledController::update`], which returns the torque to
+//! hold until the next tick and its parts. No sensor measures the LuGre state `z`, so the
+//! critic takes it from its observer (`z_source = Observer`) and the loop passes
+//! [`control::Truth::unknown`]. The controllers compute in `f64` or, after `.cast::<f32>()`,
+//! in `f32`.
+//!
+//! ```
+//! use gripcore::control::critic::{Critic, ZSource};
+//! use gripcore::control::sampled::SampledController;
+//! use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
+//! use gripcore::params::{Config, Params};
+//! use gripcore::Vec6;
+//!
+//! let mut cfg = Config::default();
+//! cfg.controller.kind = ControllerKind::Critic;
+//! cfg.controller.z_source = ZSource::Observer;
+//! let params = Params::new(cfg).expect("validated once, before the loop");
+//!
+//! // Built once; 1520 bytes on the stack in f32, 3024 in f64. Then it cannot fail.
+//! let mut controller = SampledController::new(Critic::new(&params).cast::<f32>(), 1e-3);
+//!
+//! for tick in 0..1000 {
+//!     let t = tick as f64 * 1e-3;
+//!     // Read the sensors (here: a finger that sits at its start).
+//!     let m = Measurement { q: Vec6::<f32>::zeros(), v: Vec6::zeros(), lambda: Vec6::zeros() };
+//!     let desired = params.reference().at(t).cast::<f32>();
+//!     let s = Setpoint { desired, lambda_d: Vec6::repeat(0.5) };
+//!     let cmd = controller.update(&m, &Truth::unknown(), &s);
+//!     // Write cmd.tau to the actuators; cmd.pd, cmd.nn, cmd.robust, cmd.force are its parts.
+//!     assert!(cmd.tau.iter().all(|x| x.is_finite()));
+//! }
+//! controller.reset();
+//! ```
+//!
+//! What the step never does: allocate (a test counts allocations over 100,000 updates and
+//! plant steps: zero), panic (the crate denies `unwrap`, `expect`, `panic` and unchecked
+//! indexing by clippy lints, and a proptest feeds it extreme inputs), block, or use
+//! `unsafe` (`#![forbid(unsafe_code)]`). What it costs: see the README's speed table
+//! (`cargo bench`; `cargo run --release --example firmware_loop`).
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
