@@ -566,6 +566,7 @@ impl Params {
         Ok(Params {
             plant: Plant {
                 mass,
+                inv_mass: mass.map(|m| 1.0 / m),
                 friction,
                 contact: Contact {
                     ks: c.contact.ks,

@@ -70,6 +70,8 @@ impl State for PlantState {
 pub struct Plant {
     /// Axis masses `M` (3.7a), kg.
     pub mass: Vector6,
+    /// `1 / M`, kg^-1 (derived once).
+    pub inv_mass: Vector6,
     /// Friction of each axis.
     pub friction: Friction,
     /// Contact with the object.
@@ -109,7 +111,7 @@ impl Plant {
         tau: &Vector6,
         tau_d: &Vector6,
     ) -> PlantState {
-        let accel = (tau - e.friction - e.lambda - tau_d).component_div(&self.mass);
+        let accel = (tau - e.friction - e.lambda - tau_d).component_mul(&self.inv_mass);
         PlantState {
             q: x.v,
             v: accel,

@@ -176,7 +176,7 @@ impl Critic {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
-        Critic { gains: c.gains, inv_mass: p.plant().mass.map(|m| 1.0 / m), force: p.force_loop(), params: c.critic }
+        Critic { gains: c.gains, inv_mass: p.plant().inv_mass, force: p.force_loop(), params: c.critic }
     }
 }
 
