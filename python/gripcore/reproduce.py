@@ -244,6 +244,43 @@ def open_values_table(cfg: Config) -> str:
     return _table(["value", "preset", "meaning"], rows)
 
 
+def _axis0(x: object) -> float:
+    return float(np.broadcast_to(np.asarray(x, dtype=float), 6)[0])
+
+
+def reading(base: Outcome) -> list[str]:
+    """What the linear parts of the loop predict, from the configured values, beside what
+    the runs measured: the reasons behind the verdicts, in numbers."""
+    r = base.results
+    cfg = r["case1", "critic"].config
+    g, c = cfg.gripper, cfg.controller
+    j_g, m, gamma = _axis0(g.J_G), _axis0(g.m), _axis0(g.gamma)
+    mass = j_g / gamma**2 + m if g.mass_formula == "reflected" else j_g / (gamma**2 + m)
+    kv, lam, kf, ks = _axis0(c.Kv), _axis0(c.Lambda), _axis0(c.Kf), _axis0(cfg.contact.ks)
+    stiff = ks * (1 + kf) + kv * lam
+    ring = np.sqrt(stiff / mass) / (2 * np.pi)
+    e_exact = _claims.approach_error(r["case1", "exact"])
+    nn = np.abs(r["case1", "critic"].tau_parts["nn"]).max()
+    pd = np.abs(r["case1", "critic"].tau_parts["pd"]).max()
+    band = _claims.band(r["case1", "critic"])
+    return [
+        "## Reading the results",
+        "",
+        f"- Mass: M = {mass:.4g} kg per axis ({g.mass_formula}). Off contact the filtered "
+        f"error of a perfect model decays as exp(-Kv t / M), time constant M / Kv = "
+        f"{mass / kv:.3g} s. For comparison, the exact-model oracle's approach error after "
+        f"1 s is {e_exact * 1e3:.3g} mm, {'within' if e_exact <= band else 'above'} the "
+        f"{band * 1e3:.3g} mm band.",
+        f"- In contact with the force loop the axis is a spring of ks (1 + Kf) + Kv Lambda = "
+        f"{stiff:.4g} N/m on M. It rings at {ring:.3g} Hz; under PD it is damped only by "
+        f"Kv / M = {kv / mass:.3g} 1/s, so the force takes seconds to settle.",
+        f"- The NN's share: in Case 1 the critic's largest NN torque is {nn:.3g} N, against "
+        f"{pd:.3g} N from its PD term (kappa = {c.kappa:g}, Gamma = {c.Gamma:g}). With the "
+        "leakage -kappa Gamma W, W relaxes to phi(h) s^T, which is small at the task's speeds.",
+        "",
+    ]
+
+
 def report(base: Outcome, claims: list[_claims.Claim], variants: Sequence[Outcome],
            sensitivity: Sequence[Outcome], figures: Sequence[Path]) -> str:
     cfg = base.results["case1", "critic"].config
@@ -273,6 +310,7 @@ def report(base: Outcome, claims: list[_claims.Claim], variants: Sequence[Outcom
         "",
         _table(["#", "claim", "measured", "verdict"], [[c.key, c.text, c.measured, f"**{c.verdict}**"] for c in claims]),
         "",
+        *reading(base),
         "## The claims under the as-printed errata and under one-at-a-time changes",
         "",
         claims_matrix([base, *variants, *sensitivity]),
