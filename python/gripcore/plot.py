@@ -196,19 +196,27 @@ def _plot_paths_world(res: Result, ax: Any) -> Figure:
 # ---------------------------------------------------------------------------- time plots
 
 
-def plot_errors(res: Result, ax: Any = None) -> Figure:
-    """Tracking error ``q - q_des`` of every axis against time (paper Figs. 4, 6)."""
-    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), "plot_errors")
-    err = res.q - res.q_des
+def _per_axis_against_time(
+    res: Result, ax: Any, values: np.ndarray, ylabel: str, title: str, what: str
+) -> Figure:
+    """One panel: a per-axis quantity of every axis against time, with its zero line."""
+    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), what)
     for i, name in enumerate(AXES):
-        a.plot(res.t, err[:, i], label=name)
+        a.plot(res.t, values[:, i], label=name)
     a.axhline(0.0, color="k", lw=0.6)
     a.set_xlabel("t [s]")
-    a.set_ylabel("q - q_des [m]")
-    a.set_title(f"Tracking errors ({res.config.controller.kind})")
+    a.set_ylabel(ylabel)
+    a.set_title(f"{title} ({res.config.controller.kind})")
     a.grid(True, alpha=0.3)
     a.legend(ncol=3, fontsize="small")
     return fig
+
+
+def plot_errors(res: Result, ax: Any = None) -> Figure:
+    """Tracking error ``q - q_des`` of every axis against time (paper Figs. 4, 6)."""
+    return _per_axis_against_time(
+        res, ax, res.q - res.q_des, "q - q_des [m]", "Tracking errors", "plot_errors"
+    )
 
 
 def plot_forces(res: Result, ax: Any = None) -> Figure:
@@ -233,17 +241,10 @@ def plot_forces(res: Result, ax: Any = None) -> Figure:
 
 def plot_force_errors(res: Result, ax: Any = None) -> Figure:
     """Force error ``lambda_d - lambda`` of every axis against time (paper Fig. 9)."""
-    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), "plot_force_errors")
-    err = res.force_des - res.force
-    for i, name in enumerate(AXES):
-        a.plot(res.t, err[:, i], label=name)
-    a.axhline(0.0, color="k", lw=0.6)
-    a.set_xlabel("t [s]")
-    a.set_ylabel("lambda_d - lambda [N]")
-    a.set_title(f"Force errors ({res.config.controller.kind})")
-    a.grid(True, alpha=0.3)
-    a.legend(ncol=3, fontsize="small")
-    return fig
+    return _per_axis_against_time(
+        res, ax, res.force_des - res.force, "lambda_d - lambda [N]", "Force errors",
+        "plot_force_errors",
+    )
 
 
 def plot_torques(res: Result, ax: Any = None) -> Figure:
