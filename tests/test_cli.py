@@ -136,3 +136,28 @@ def test_version_and_help_exit_0(capsys):
     assert gripcore.__version__ in capsys.readouterr().out
     assert main(["--help"]) == 0
     assert "run" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", ["run", "presets", "config", "sweep", "reproduce"])
+def test_every_subcommand_has_help(capsys, command):
+    assert main([command, "--help"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"usage: gripcore {command}")
+    assert "--help" in out
+
+
+def test_sweep_listed_in_top_level_help(capsys):
+    assert main(["--help"]) == 0
+    assert "sweep" in capsys.readouterr().out
+
+
+def test_sweep_without_grid_is_one_point(capsys):
+    code = main(["sweep", "paper_case1", "--controller", "pd", "--set", "sim.t_end=0.5",
+                 "--metrics", "rms_tracking_error"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "1 grid point: 1 run, 0 diverged" in out
+    res = run_quiet(gripcore.presets.paper_case1("pd").replace("sim.t_end", 0.5))
+    last = out.strip().splitlines()[-1].split()
+    assert last[:2] == ["0", "no"]
+    assert float(last[2]) == pytest.approx(res.metrics["rms_tracking_error"], rel=1e-3)

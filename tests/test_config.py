@@ -432,3 +432,15 @@ def test_toml_round_trip_property(ks, points, kv, dt, seed, kind):
     text = cfg.to_toml()
     assert Config.from_toml_str(text) == cfg
     assert Config.from_toml_str(_dumps_toml(cfg.to_dict())) == cfg
+
+
+def test_config_error_pickles_across_processes():
+    # A ConfigError raised in a worker process (a sweep on a process pool or Dask) must
+    # come back to the caller intact.
+    import pickle
+
+    with pytest.raises(gripcore.ConfigError) as info:
+        gripcore.simulate({"friction": {"sigma0": -1.0}})
+    back = pickle.loads(pickle.dumps(info.value))
+    assert type(back) is gripcore.ConfigError
+    assert str(back) == str(info.value) == "friction.sigma0[0] must be > 0, got -1.0"

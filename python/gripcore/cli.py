@@ -4,12 +4,17 @@
                  [--plot FILE.png [--plot-kind KIND]] [--save FILE.npz]
     gripcore presets
     gripcore config PRESET [--controller KIND] [--set section.field=value ...]
+    gripcore sweep CONFIG.toml|PRESET --grid section.field=v1,v2,... [--grid ...]
+                   [--runs N] [--seed S] [--controller KIND] [--set ...] [--out FILE.csv|.parquet]
+                   [--metrics NAME,...] [--threads N] [--processes N] [--no-progress]
     gripcore reproduce ...          (implemented in gripcore.reproduce)
 
 ``--set`` values are TOML values (``controller.Kv=30``, ``controller.kind="pd"``,
 ``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string
-(``controller.kind=pd``). Exit codes: 0 success, 1 the run failed (diverged, plotting
-unavailable), 2 bad usage or configuration.
+(``controller.kind=pd``); ``--grid`` values are TOML values separated by commas outside
+brackets and quotes (``--grid contact.ks=300,[100,200,300,300,300,300]``). Exit codes: 0
+success (a sweep succeeds even when some of its runs diverged: they are rows), 1 the run
+failed (diverged, plotting unavailable), 2 bad usage or configuration.
 """
 
 from __future__ import annotations
@@ -31,7 +36,7 @@ try:
 except ModuleNotFoundError:  # pragma: no cover - Python < 3.11
     import tomli as tomllib  # type: ignore[no-redef]
 
-__all__ = ["build_parser", "format_metrics", "main", "parse_set"]
+__all__ = ["build_parser", "format_metrics", "format_sweep", "main", "parse_grid", "parse_set"]
 
 _CONTROLLERS = ("critic", "pd", "pid", "exact")
 _PLOT_KINDS = ("paths", "errors", "forces", "torques", "learning")
@@ -56,6 +61,42 @@ def parse_set(item: str) -> tuple[str, Any]:
     except tomllib.TOMLDecodeError:
         value = raw
     return key, value
+
+
+def _split_top_level(raw: str) -> list[str]:
+    """Split at commas that are outside brackets, braces and quotes."""
+    parts, depth, quote, start = [], 0, "", 0
+    for i, ch in enumerate(raw):
+        if quote:
+            if ch == quote and raw[i - 1] != "\\":
+                quote = ""
+        elif ch in "\"'":
+            quote = ch
+        elif ch in "[{":
+            depth += 1
+        elif ch in "]}":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            parts.append(raw[start:i])
+            start = i + 1
+    parts.append(raw[start:])
+    return [p.strip() for p in parts]
+
+
+def parse_grid(item: str) -> tuple[str, list[Any]]:
+    """``"section.field=v1,v2,..."`` -> ``("section.field", [v1, v2, ...])``, each value
+    parsed as TOML (a bare word is a string); commas inside ``[...]`` or quotes do not
+    split, so a per-axis value is one ``[a,b,c,d,e,f]``."""
+    key, sep, raw = item.partition("=")
+    key, raw = key.strip(), raw.strip()
+    if not sep or "." not in key or not raw:
+        raise _UsageError(f"--grid expects section.field=v1,v2,..., got {item!r}")
+    values = []
+    for part in _split_top_level(raw):
+        if not part:
+            raise _UsageError(f"--grid {key}: empty value in {raw!r}")
+        values.append(parse_set(f"{key}={part}")[1])
+    return key, values
 
 
 def _load_config(source: str, controller: str | None, sets: Sequence[str]) -> Any:
@@ -104,6 +145,68 @@ def format_metrics(metrics: dict[str, Any]) -> str:
         cells = [r[0].ljust(widths[0])] + [r[c].rjust(widths[c]) for c in range(1, len(r))]
         lines.append("  ".join(cells).rstrip())
     lines.insert(1, "-" * len(lines[0]))
+    return "\n".join(lines)
+
+
+def _fmt_cell(v: Any) -> str:
+    if isinstance(v, str):
+        return v
+    if v is None:
+        return ""
+    if getattr(v, "ndim", 0) == 1 or isinstance(v, (list, tuple)):
+        return "[" + ",".join(_fmt(x) for x in v) + "]"
+    try:
+        return _fmt(v)
+    except (TypeError, ValueError):
+        return str(v)
+
+
+def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
+    """A sweep's :meth:`~gripcore.sweep.SweepResult.summary` as an aligned text table, one
+    line per grid point: the swept fields, ``runs`` (when more than one), ``diverged``,
+    then the metrics (mean over the point's runs that did not diverge; per-axis metrics
+    as ``name_count``, axes where true, or ``name_maxabs``, the largest magnitude).
+    ``metrics``: the metric names to show (default: all)."""
+    summary = sw.summary()
+    fields = list(sw.fields)
+    fixed = {"point", "runs", "diverged", *fields}
+    metric_cols = [c for c in summary.columns if c not in fixed]
+    if metrics:
+        chosen = []
+        for name in metrics:
+            hits = [c for c in metric_cols if c == name or c in (f"{name}_count", f"{name}_maxabs")]
+            if not hits:
+                names = sorted({c.rsplit("_", 1)[0] if c.endswith(("_count", "_maxabs")) else c
+                                for c in metric_cols})
+                raise _UsageError(f"--metrics: no metric {name!r}; metrics are {', '.join(names)}")
+            chosen += hits
+        metric_cols = chosen
+    many = (sw.runs or 1) > 1
+    header = [*(fields or ["point"]), *(["runs"] if many else []), "diverged", *metric_cols]
+    rows = []
+    first = sw.metrics.groupby("point").head(1).set_index("point")
+    for _, r in summary.iterrows():
+        cells = [_fmt_cell(r[f]) for f in fields] if fields else [str(int(r["point"]))]
+        if many:
+            cells.append(str(int(r["runs"])))
+            cells.append(str(int(r["diverged"])))
+        elif int(r["diverged"]):
+            d = first.loc[int(r["point"])]
+            cells.append(f"at {_fmt(d['diverged_t'])} s, {d['diverged_axis']}")
+        else:
+            cells.append("no")
+        for c in metric_cols:
+            v = r[c]
+            cells.append("-" if int(r["diverged"]) == int(r["runs"]) else _fmt_cell(v))
+        rows.append(cells)
+    widths = [max(len(row[c]) for row in [header, *rows]) for c in range(len(header))]
+    nf = len(fields) or 1
+    lines = []
+    for row in [header, *rows]:
+        cells = [row[c].ljust(widths[c]) if c < nf else row[c].rjust(widths[c])
+                 for c in range(len(row))]
+        lines.append("  ".join(cells).rstrip())
+    lines.insert(1, "-" * max(len(line) for line in lines))
     return "\n".join(lines)
 
 
@@ -169,6 +272,68 @@ def _cmd_config(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from .sweep import sweep
+
+    out_path = Path(args.out) if args.out else None
+    if out_path is not None and out_path.suffix.lower() not in (".csv", ".parquet", ".pq"):
+        raise _UsageError(f"--out {args.out}: the name must end in .csv or .parquet")
+    for opt in ("runs", "threads", "processes"):
+        value = getattr(args, opt)
+        if value is not None and value < 1:
+            raise _UsageError(f"--{opt} must be >= 1, got {value}")
+    grid: dict[str, list[Any]] = {}
+    for item in args.grid or []:
+        key, values = parse_grid(item)
+        if key in grid:
+            raise _UsageError(f"--grid {key} given twice")
+        grid[key] = values
+    metrics = [m.strip() for m in args.metrics.split(",") if m.strip()] if args.metrics else None
+    cfg = _load_config(args.config, args.controller, args.set or [])
+    progress = not args.no_progress and err.isatty()
+    executor = None
+    if args.processes:
+        import concurrent.futures
+
+        executor = concurrent.futures.ProcessPoolExecutor(args.processes)
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            sw = sweep(cfg, grid, runs=args.runs, seed=args.seed, executor=executor,
+                       progress=progress, threads=args.threads)
+    except ImportError as e:  # pandas missing
+        print(f"error: {e}", file=err)
+        return 1
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    for w in caught:
+        print(f"warning: {w.message}", file=err)
+    n_points, n = len(sw.points), len(sw)
+    points = f"{n_points} grid point{'s' if n_points != 1 else ''}"
+    runs = ""
+    if sw.runs is not None:
+        runs = f" x {sw.runs} run{'s' if sw.runs != 1 else ''} (seed {sw.seed})"
+    try:
+        saved = sw.save(out_path) if out_path is not None else None  # before a --metrics mistake
+    except ImportError as e:  # pyarrow missing
+        print(f"error: {e}", file=err)
+        return 1
+    table = format_sweep(sw, metrics)
+    ctrl = "" if "controller.kind" in sw.fields else f"controller {cfg.controller.kind}, "
+    print(
+        f"{args.config}: {ctrl}{points}{runs}: "
+        f"{n} run{'s' if n != 1 else ''}, {sw.n_diverged} diverged",
+        file=out,
+    )
+    print(table, file=out)
+    if sw.n_diverged:
+        print(f"warning: {sw.n_diverged} of {n} runs diverged (rows with diverged=True)", file=err)
+    if saved is not None:
+        print(f"wrote {saved} ({n} rows)", file=out)
+    return 0
+
+
 # ---------------------------------------------------------------------------- reproduce
 # >>> reproduce subcommand ------------------------------------------------------------
 # `gripcore reproduce ...` lives in gripcore/reproduce.py (written separately). Contract:
@@ -185,7 +350,10 @@ def _cmd_reproduce(argv: list[str], out: TextIO, err: TextIO) -> int:
         print("error: the reproduce command is not available in this build of gripcore", file=err)
         return 2
     reproduce = importlib.import_module(f"{__package__}.reproduce")
-    return int(reproduce.main(list(argv)) or 0)
+    try:
+        return int(reproduce.main(list(argv)) or 0)
+    except SystemExit as e:  # its argparse: --help, usage errors (main returns codes)
+        return int(e.code or 0) if not isinstance(e.code, str) else 2
 
 
 # <<< reproduce subcommand ------------------------------------------------------------
@@ -246,6 +414,45 @@ def build_parser() -> argparse.ArgumentParser:
     cfg.add_argument("--controller", choices=_CONTROLLERS, help=ctrl_help)
     cfg.add_argument("--set", action="append", metavar="section.field=value", help=set_help)
     cfg.set_defaults(func=_cmd_config)
+
+    sw = sub.add_parser(
+        "sweep",
+        help="run a grid of configs (and Monte Carlo runs) and print a table of metrics",
+        description="Run a config or preset over the cartesian product of --grid values "
+        "(last --grid varying fastest), optionally --runs Monte Carlo runs per point with "
+        "seeds drawn from --seed, and print one line of metrics per grid point (the mean "
+        "over its runs; per-axis metrics as NAME_count, axes where true, or NAME_maxabs, "
+        "the largest magnitude over the axes). Runs that diverge are counted, not fatal.",
+    )
+    sw.add_argument(
+        "config", metavar="CONFIG.toml|PRESET", help="a TOML config file or a preset name"
+    )
+    sw.add_argument(
+        "--grid",
+        action="append",
+        metavar="section.field=v1,v2,...",
+        help="values of a field to sweep, TOML values separated by commas "
+        "(controller.Kv=10,20,40; controller.kind=pd,critic; "
+        "contact.ks=300,[100,200,300,300,300,300]); repeatable: the grid is the product",
+    )
+    sw.add_argument("--runs", type=int, metavar="N",
+                    help="Monte Carlo runs per grid point, each with its own sim.seed")
+    sw.add_argument("--seed", type=int, metavar="S",
+                    help="entropy the runs' seeds are drawn from (default: fresh; "
+                    "implies --runs 1)")
+    sw.add_argument("--controller", choices=_CONTROLLERS, help=ctrl_help)
+    sw.add_argument("--set", action="append", metavar="section.field=value", help=set_help)
+    sw.add_argument("--out", metavar="FILE.csv|FILE.parquet",
+                    help="write every run's row (fields, seed, diverged, metrics) as CSV "
+                    "or Parquet")
+    sw.add_argument("--metrics", metavar="NAME,...",
+                    help="only these metrics in the table (default: all)")
+    sw.add_argument("--threads", type=int, metavar="N", help="core threads (default: all cores)")
+    sw.add_argument("--processes", type=int, metavar="N",
+                    help="run in a pool of N worker processes instead of this one")
+    sw.add_argument("--no-progress", action="store_true",
+                    help="no progress bar (it is off anyway when stderr is not a terminal)")
+    sw.set_defaults(func=_cmd_sweep)
 
     # reproduce: listed here for --help; main() forwards its arguments before parsing.
     sub.add_parser(

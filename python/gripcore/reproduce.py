@@ -333,7 +333,11 @@ def report(base: Outcome, claims: list[_claims.Claim], variants: Sequence[Outcom
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="gripcore reproduce", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(
+        prog="gripcore reproduce",
+        description="Reproduce the paper's Section IV: Case 1 and Case 2 with the critic, pd "
+        "and exact controllers; write Figs. 3-9 and report.md.",
+    )
     ap.add_argument("--out", default="figures", help="output directory (default: figures)")
     ap.add_argument("--quick", action="store_true",
                     help="skip the slow E1 variant (printed mass, microsecond steps)")

@@ -7,6 +7,7 @@ mod output;
 mod run;
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
 use gripcore::Params;
@@ -17,7 +18,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 create_exception!(
-    _core,
+    gripcore._core,
     ConfigError,
     PyValueError,
     "An invalid configuration field: names the field, its value and the rule."
@@ -85,15 +86,16 @@ fn simulate_many<'py>(
     let mut interrupt: Option<PyErr> = None;
     let runs = py.detach(|| {
         std::thread::scope(|scope| {
-            let worker = scope.spawn(|| {
-                pool.install(|| {
-                    all.par_iter()
-                        .map(|(p, _)| run::run(p, || !stop.load(Ordering::Relaxed)))
-                        .collect::<Vec<_>>()
-                })
+            let (done, finished) = mpsc::channel();
+            let (pool, all, stop) = (&pool, &all, &stop);
+            let worker = scope.spawn(move || {
+                let runs = pool.install(|| all.par_iter().map(|(p, _)| run::run(p, || !stop.load(Ordering::Relaxed))).collect::<Vec<_>>());
+                // The receiver may be gone only if the caller stopped waiting; nothing to do then.
+                let _ = done.send(());
+                runs
             });
-            while !worker.is_finished() {
-                std::thread::sleep(Duration::from_millis(20));
+            // Wake at once when the batch is done; every 20 ms otherwise, to poll Ctrl-C.
+            while let Err(RecvTimeoutError::Timeout) = finished.recv_timeout(Duration::from_millis(20)) {
                 if let Err(e) = Python::attach(|py| py.check_signals()) {
                     interrupt = Some(e);
                     stop.store(true, Ordering::Relaxed);
