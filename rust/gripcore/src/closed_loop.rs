@@ -98,7 +98,7 @@ impl<C: Controller> ClosedLoop<C> {
         k as f64 * self.sim.period
     }
 
-    #[inline]
+    #[inline(always)]
     fn sense(&self, t: f64, x: &PlantState, draw: &Draw) -> Sensed {
         let plant = self.plant.eval(x);
         let measurement = Measurement {
@@ -122,7 +122,7 @@ impl<C: Controller> ClosedLoop<C> {
     }
 
     /// Joined right-hand side (continuous mode).
-    #[inline]
+    #[inline(always)]
     fn joined_rate(
         &self,
         t: f64,
@@ -137,7 +137,7 @@ impl<C: Controller> ClosedLoop<C> {
         (self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw), xc_dot)
     }
 
-    #[inline]
+    #[inline(always)]
     fn plant_rate(
         &self,
         t: f64,

@@ -205,7 +205,7 @@ impl<T: Real> Controller<T> for Critic<T> {
         CriticState { w: Weights::zeros(), rho: Vec6::zeros(), z_hat: Vec6::zeros() }
     }
 
-    #[inline]
+    #[inline(always)]
     fn evaluate(&self, x: &CriticState<T>, m: &Measurement<T>, truth: &Truth<T>, sp: &Setpoint<T>) -> (Command<T>, CriticState<T>) {
         let cp = &self.params;
         let err = self.gains.errors(m, sp);
