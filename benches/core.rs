@@ -25,16 +25,37 @@ fn params(kind: ControllerKind, mode: Mode) -> Params {
 
 fn inputs() -> (Measurement, Truth, Setpoint) {
     let p = params(ControllerKind::Pd, Mode::Continuous);
-    let m = Measurement { q: Vector6::repeat(0.01), v: Vector6::repeat(3e-3), lambda: Vector6::zeros() };
-    let truth = Truth { z: Vector6::repeat(1e-3), friction: Vector6::repeat(0.02) };
-    (m, truth, Setpoint { desired: p.reference().at(3.0), lambda_d: *p.lambda_d() })
+    let m = Measurement {
+        q: Vector6::repeat(0.01),
+        v: Vector6::repeat(3e-3),
+        lambda: Vector6::zeros(),
+    };
+    let truth = Truth {
+        z: Vector6::repeat(1e-3),
+        friction: Vector6::repeat(0.02),
+    };
+    (
+        m,
+        truth,
+        Setpoint {
+            desired: p.reference().at(3.0),
+            lambda_d: *p.lambda_d(),
+        },
+    )
 }
 
 fn step<C: Controller>(c: &mut Criterion, name: &str, ctrl: C) {
     let (m, truth, s) = inputs();
     let x = ctrl.initial_state();
     c.bench_function(&format!("controller_step/{name}"), |b| {
-        b.iter(|| black_box(ctrl.evaluate(black_box(&x), black_box(&m), black_box(&truth), black_box(&s))))
+        b.iter(|| {
+            black_box(ctrl.evaluate(
+                black_box(&x),
+                black_box(&m),
+                black_box(&truth),
+                black_box(&s),
+            ))
+        })
     });
 }
 
@@ -48,11 +69,19 @@ fn controller_step(c: &mut Criterion) {
 fn plant_rk4_step(c: &mut Criterion) {
     let p = params(ControllerKind::Pd, Mode::Continuous);
     let plant = *p.plant();
-    let x = PlantState { q: Vector6::repeat(0.02), v: Vector6::repeat(4e-3), z: Vector6::repeat(1e-3) };
+    let x = PlantState {
+        q: Vector6::repeat(0.02),
+        v: Vector6::repeat(4e-3),
+        z: Vector6::repeat(1e-3),
+    };
     let tau = Vector6::repeat(0.1);
     let tau_d = Vector6::zeros();
     c.bench_function("plant_rk4_step", |b| {
-        b.iter(|| black_box(rk4(black_box(&x), 1e-3, |_, y| plant.derivative(y, &plant.eval(y), &tau, &tau_d))))
+        b.iter(|| {
+            black_box(rk4(black_box(&x), 1e-3, |_, y| {
+                plant.derivative(y, &plant.eval(y), &tau, &tau_d)
+            }))
+        })
     });
 }
 

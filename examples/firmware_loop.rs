@@ -35,7 +35,11 @@ struct Hardware {
 impl Hardware {
     fn read_sensors(&self) -> Measurement {
         let e = self.params.plant().eval(&self.state);
-        Measurement { q: self.state.q, v: self.state.v, lambda: e.lambda }
+        Measurement {
+            q: self.state.q,
+            v: self.state.v,
+            lambda: e.lambda,
+        }
     }
 
     fn write_actuators(&mut self, tau: Vector6) {
@@ -48,7 +52,9 @@ impl Hardware {
         let tau = self.command;
         let h = period / 10.0;
         for _ in 0..10 {
-            self.state = rk4(&self.state, h, |_, y| plant.derivative(y, &plant.eval(y), &tau, &Vector6::zeros()));
+            self.state = rk4(&self.state, h, |_, y| {
+                plant.derivative(y, &plant.eval(y), &tau, &Vector6::zeros())
+            });
         }
     }
 }
@@ -69,7 +75,11 @@ fn run(rate_hz: f64, seconds: f64) {
     let period = 1.0 / rate_hz;
     let budget = Duration::from_secs_f64(period);
     let mut controller = SampledController::new(Critic::new(&params), period);
-    let mut hw = Hardware { params, state: PlantState::at_rest(params.reference().start), command: Vector6::zeros() };
+    let mut hw = Hardware {
+        params,
+        state: PlantState::at_rest(params.reference().start),
+        command: Vector6::zeros(),
+    };
     let ticks = (seconds * rate_hz) as usize;
     let mut compute = Vec::with_capacity(ticks); // allocated once, before the loop
     let mut late = 0usize;
@@ -86,7 +96,10 @@ fn run(rate_hz: f64, seconds: f64) {
         let t0 = Instant::now();
         let m = hw.read_sensors();
         let t = k as f64 * period;
-        let s = Setpoint { desired: params.reference().at(t), lambda_d: *params.lambda_d() };
+        let s = Setpoint {
+            desired: params.reference().at(t),
+            lambda_d: *params.lambda_d(),
+        };
         let cmd = controller.update(black_box(&m), &Truth::unknown(), &s);
         hw.write_actuators(cmd.tau);
         compute.push(t0.elapsed());
@@ -108,7 +121,9 @@ fn run(rate_hz: f64, seconds: f64) {
 }
 
 fn main() {
-    println!("gripcore firmware-like loop: critic (observer z), simulated plant, deadline per tick");
+    println!(
+        "gripcore firmware-like loop: critic (observer z), simulated plant, deadline per tick"
+    );
     run(1_000.0, 3.0);
     run(10_000.0, 1.0);
 }

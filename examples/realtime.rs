@@ -22,11 +22,15 @@ fn params(rate: f64) -> Option<Params> {
     c.controller.kind = ControllerKind::Critic;
     c.sim.mode = Mode::Sampled;
     c.sim.control_rate = rate;
-    Params::new(c).map_err(|e| eprintln!("invalid parameters: {e}")).ok()
+    Params::new(c)
+        .map_err(|e| eprintln!("invalid parameters: {e}"))
+        .ok()
 }
 
 fn main() {
-    println!("| rate | cycles | p50 | p99 | p99.9 | max | budget used (p99.9) | real-time factor |");
+    println!(
+        "| rate | cycles | p50 | p99 | p99.9 | max | budget used (p99.9) | real-time factor |"
+    );
     println!("|---|---|---|---|---|---|---|---|");
     for rate in [1_000.0, 10_000.0] {
         let Some(p) = params(rate) else { return };
@@ -39,8 +43,15 @@ fn main() {
             let t = k as f64 / rate;
             let d = p.reference().at(t);
             q += (d.q - q) * 0.5; // a plausible measurement near the path
-            let m = Measurement { q, v: d.v, lambda: Vector6::zeros() };
-            let s = Setpoint { desired: d, lambda_d: *p.lambda_d() };
+            let m = Measurement {
+                q,
+                v: d.v,
+                lambda: Vector6::zeros(),
+            };
+            let s = Setpoint {
+                desired: d,
+                lambda_d: *p.lambda_d(),
+            };
             let t0 = Instant::now();
             black_box(ctrl.update(black_box(&m), &Truth::unknown(), &s));
             times.push(t0.elapsed());

@@ -68,7 +68,7 @@ def test_non_finite_ks(base, bad):
         ("sim.substeps", 0, ">= 1"),
         ("sim.log_every", 0, ">= 1"),
         ("controller.Kv", -1.0, ">= 0"),
-        ("reference.duration", 0.0, "> 0"),
+        ("reference.duration", 0.0, ">= 1e-6 s"),
         ("gripper.gamma", 0.0, "> 0"),
     ],
 )

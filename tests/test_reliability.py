@@ -4,9 +4,8 @@ are reproducible, interruptible, thread-safe and bounded in memory.
 The fuzz runs in-process on purpose: a crash of the native core (segfault, abort, Rust
 panic across the FFI) kills pytest, which counts as a failure.
 
-Known defects are pinned by ``xfail(strict=True)`` tests named ``test_defect_*``; each
-reason says what is wrong and where. When a defect is fixed its test XPASSes, which
-fails the run: remove the mark then.
+The defects this suite found are fixed; the tests named ``test_fixed_*`` keep each one
+fixed.
 """
 
 from __future__ import annotations
@@ -25,7 +24,9 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, event, example, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
+from hypothesis import event as _hypothesis_event
+from hypothesis.control import currently_in_test_context
 from hypothesis import strategies as st
 
 import gripcore
@@ -40,7 +41,7 @@ SECTIONS = (
     "gripper", "friction", "contact", "reference", "force", "controller", "observer",
     "disturbance", "noise", "sim",
 )
-QUANTITY_NAMES = {"q", "v", "z", "controller state"}
+QUANTITY_NAMES = {"q", "v", "z", "controller state", "tau", "f(h)"}
 
 # Work cap for one fuzzed run: RK4 steps (continuous) or periods x substeps (sampled).
 MAX_WORK = 5000
@@ -54,10 +55,16 @@ def _arrays(res):
     return out
 
 
-def assert_finite_result(res, what="result"):
+def event(name):
+    """Hypothesis's event() inside a fuzz test; nothing in a plain test."""
+    if currently_in_test_context():
+        _hypothesis_event(name)
+
+
+def assert_finite_result(res, what="result", allow_empty=False):
     assert isinstance(res, gripcore.Result), type(res)
     n = res.t.shape[0]
-    assert n >= 1
+    assert n >= (0 if allow_empty else 1)
     for key, arr in _arrays(res).items():
         assert isinstance(arr, np.ndarray) and arr.dtype == np.float64, key
         assert arr.shape == ((n,) if key in ("t", "weights_norm") else (n, 6)), (key, arr.shape)
@@ -97,12 +104,13 @@ def check_outcome(call):
         event("ConfigError")
         return "config_error"
     except gripcore.SimulationDiverged as e:
-        assert math.isfinite(e.t) and e.t > 0, e.t
+        assert math.isfinite(e.t) and e.t >= 0, e.t
         assert 0 <= e.axis < 6 and e.quantity in QUANTITY_NAMES, (e.axis, e.quantity)
         assert "diverged" in str(e)
         assert e.result is not None
-        assert_finite_result(e.result, "SimulationDiverged.result")
-        assert e.result.t[-1] <= e.t
+        # A run can stop at its first sample (a non-finite command at t = 0): empty.
+        assert_finite_result(e.result, "SimulationDiverged.result", allow_empty=True)
+        assert len(e.result.t) == 0 or e.result.t[-1] <= e.t
         event("SimulationDiverged")
         return "diverged"
     results = out if isinstance(out, list) else [out]
@@ -364,28 +372,16 @@ FUZZ = settings(
 
 # ------------------------------------------------------------------------ 1. fuzz
 
-# Configs that trigger the known defects pinned below (deterministic failures of the
-# full-range fuzz, so that its strict xfail is stable).
+# Configs that once triggered the defects of the test_fixed_* tests below: explicit
+# examples of the full-range fuzz.
 DEFECT_HUGE_INT = {"sim": {"t_end": 0.01, "dt": 10**400}}
 DEFECT_NAN_TAU_BEFORE_DIVERGENCE = {"sim": {"t_end": 0.01}, "force": {"desired": 1e308}}
 DEFECT_NAN_F_TRUE_NO_DIVERGENCE = {
     "sim": {"t_end": 0.01}, "reference": {"kind": "min_jerk", "duration": 1e-300},
 }
 
-FULL_RANGE_DEFECTS = (
-    "full-range fuzz finds known defects: (1) a Python int beyond float range raises "
-    "OverflowError instead of ConfigError (python/gripcore/config.py _as_float/_as_axis: "
-    "float(v) unguarded); (2) a command computed from a finite state can be NaN/inf and is "
-    "logged before the divergence check, which looks at the state only "
-    "(rust/gripcore/src/closed_loop.rs ClosedLoop::run/check; e.g. force.desired = 1e308: "
-    "ForceLoop::torque gates by multiplying inf * 0 = NaN, control/force.rs); (3) min_jerk "
-    "with a tiny duration gives a_d = 0/0 = NaN (reference.rs Reference::at, "
-    "t_total * t_total underflows), so f_true is NaN in a run that 'succeeds'. See "
-    "test_defect_*."
-)
 
 
-@pytest.mark.xfail(strict=True, reason=FULL_RANGE_DEFECTS)
 @FUZZ
 @example(DEFECT_HUGE_INT)
 @example(DEFECT_NAN_TAU_BEFORE_DIVERGENCE)
@@ -459,12 +455,6 @@ def test_simulate_many_names_the_bad_config_and_rejects_zero_threads():
 # ------------------------------------------------------------------------ known defects
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="python/gripcore/config.py _as_float (line ~127 'return float(v)') and _as_axis "
-    "(~148, ~163) call float() on any numbers.Real: an int beyond float range (10**400) "
-    "raises OverflowError, not ConfigError",
-)
 @pytest.mark.parametrize(
     "d",
     [
@@ -473,21 +463,11 @@ def test_simulate_many_names_the_bad_config_and_rejects_zero_threads():
         {"gripper": {"m": 10**400}},
     ],
 )
-def test_defect_int_beyond_float_range_is_a_config_error(d):
+def test_fixed_int_beyond_float_range_is_a_config_error(d):
     with pytest.raises(gripcore.ConfigError, match=r"(sim\.dt|controller\.Kv\[5\]|gripper\.m)"):
         gripcore.simulate(d)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rust/gripcore/src/closed_loop.rs ClosedLoop::run logs sample k (with the command "
-    "computed from the finite state x) before ClosedLoop::check, which tests only the plant "
-    "and controller *state*; a non-finite tau reaches SimulationDiverged.result. Trigger here: "
-    "ForceLoop::torque (control/force.rs) gates with a multiplication, "
-    "(lambda_d + Kf lambda_e) * 0 = inf * 0 = NaN before contact; same with critic P = 1e300; "
-    "and with moderate inputs, |z| may reach 1e304 (check bounds z and v only by f64::MAX) "
-    "so that F = sigma0 z + ... overflows in the logged f_true / tau",
-)
 @pytest.mark.parametrize(
     "d",
     [
@@ -502,33 +482,18 @@ def test_defect_int_beyond_float_range_is_a_config_error(d):
     ],
     ids=["force.desired=1e308", "critic P=1e300", "moderate exact"],
 )
-def test_defect_no_nan_in_the_partial_result_of_a_divergence(d):
-    with pytest.raises(gripcore.SimulationDiverged) as info:
-        gripcore.simulate(d)
-    assert_finite_result(info.value.result, "SimulationDiverged.result")
+def test_fixed_no_nan_in_the_partial_result_of_a_divergence(d):
+    # Each of these once logged a NaN before the divergence check; now the run either
+    # finishes finite (a shut force gate selects 0) or stops before the bad sample.
+    assert check_outcome(lambda: gripcore.simulate(d)) in ("ok", "diverged")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rust/gripcore/src/reference.rs Reference::at (min_jerk): a_d = (...)/(t_total * "
-    "t_total) is 0/0 = NaN at t = 0 when duration**2 underflows (duration = 1e-300, which "
-    "params.rs accepts as > 0); the run is not reported as diverged (the check looks at the "
-    "state only) and f_true / metrics['rms_nn_error'] are NaN in a successful Result",
-)
-def test_defect_min_jerk_with_tiny_duration_gives_finite_arrays_or_an_error():
+def test_fixed_min_jerk_with_tiny_duration_gives_finite_arrays_or_an_error():
     check_outcome(lambda: gripcore.simulate(DEFECT_NAN_F_TRUE_NO_DIVERGENCE))
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_AS, Linux")
-@pytest.mark.xfail(
-    strict=True,
-    reason="a valid config (1e11 steps <= MAX_STEPS = 1e12, log_every = 1) aborts the process: "
-    "rust/gripcore-py/src/run.rs run_with calls Log::with_capacity(p.sim().log_len()) "
-    "(rust/gripcore/src/log.rs), 15 columns of 6e11 floats; the allocation failure is "
-    "handle_alloc_error -> abort (SIGABRT). Params::new (params.rs) bounds the steps but not "
-    "the log length; expected a ConfigError (or MemoryError)",
-)
-def test_defect_a_log_too_large_to_allocate_is_an_error_not_an_abort():
+def test_fixed_a_log_too_large_to_allocate_is_an_error_not_an_abort():
     code = textwrap.dedent(
         """
         import resource, gripcore
@@ -586,7 +551,8 @@ def _bad(path, value, index=None):
 @pytest.mark.parametrize("path", POSITIVE_AXIS + POSITIVE_SCALAR + OBSERVER_AXIS)
 def test_positive_fields_reject_zero_and_negative(path, value):
     msg = _bad(path, value)
-    assert path in msg and "> 0" in msg and repr(value) in msg, msg
+    rule = ">= 1e-6 s" if path == "reference.duration" else "> 0"  # a_d goes as 1/duration^2
+    assert path in msg and rule in msg and repr(value) in msg, msg
 
 
 @pytest.mark.parametrize("path", POSITIVE_AXIS + OBSERVER_AXIS)
@@ -852,14 +818,7 @@ def test_ctrl_c_interrupts_simulate_many():
     print(f"\nCtrl-C latency, simulate_many (pd + critic, threads=2): {lat * 1000:.0f} ms")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rust/gripcore/src/closed_loop.rs ClosedLoop::run polls keep_going every "
-    "POLL_EVERY = 16384 *control periods*, not plant RK4 steps: in sampled mode with many "
-    "substeps one poll interval is 16384 * substeps RK4 steps (here 1.6e9, minutes), so "
-    "Ctrl-C is not honoured",
-)
-def test_defect_ctrl_c_interrupts_a_sampled_run_with_many_substeps():
+def test_fixed_ctrl_c_interrupts_a_sampled_run_with_many_substeps():
     cfg = {"sim": {"mode": "sampled", "control_rate": 10.0, "substeps": 100000,
                    "t_end": 1e6, "log_every": 100000}}
     _interrupt(cfg, "gripcore.simulate(cfg)", bound=5.0)

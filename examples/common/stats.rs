@@ -19,6 +19,11 @@ impl Stats {
             let i = ((samples.len() as f64 - 1.0) * q).round() as usize;
             samples.get(i).map_or(f64::NAN, |&d| ns(d))
         };
-        Stats { p50: at(0.5), p99: at(0.99), p999: at(0.999), max: samples.last().map_or(f64::NAN, |&d| ns(d)) }
+        Stats {
+            p50: at(0.5),
+            p99: at(0.99),
+            p999: at(0.999),
+            max: samples.last().map_or(f64::NAN, |&d| ns(d)),
+        }
     }
 }

@@ -120,11 +120,19 @@ def _unwrap0d(v: Any) -> Any:
     return v
 
 
+def _to_float(path: str, v: Any) -> float:
+    """``float(v)``, with an int beyond the float range reported against its field."""
+    try:
+        return float(v)
+    except OverflowError:
+        raise ConfigError(f"{path} must be finite, got an integer beyond the float range") from None
+
+
 def _as_float(path: str, v: Any) -> float:
     v = _unwrap0d(v)
     if not _is_number(v):
         raise ConfigError(f"{path} must be a number, got {v!r}")
-    return float(v)
+    return _to_float(path, v)
 
 
 def _as_int(path: str, v: Any) -> int:
@@ -145,7 +153,7 @@ def _as_str(path: str, v: Any) -> str:
 def _as_axis(path: str, v: Any) -> AxisValue:
     v = _unwrap0d(v)
     if _is_number(v):
-        return float(v)
+        return _to_float(path, v)
     rule = f"a number or a sequence of {N_AXES} numbers (one per axis {', '.join(AXES)})"
     if isinstance(v, (str, bytes, Mapping)) or v is None:
         raise ConfigError(f"{path} must be {rule}, got {v!r}")
@@ -160,7 +168,7 @@ def _as_axis(path: str, v: Any) -> AxisValue:
         item = _unwrap0d(item)
         if not _is_number(item):
             raise ConfigError(f"{path}[{i}] ({AXES[i]}) must be a number, got {item!r}")
-        out.append(float(item))
+        out.append(_to_float(f"{path}[{i}]", item))
     return tuple(out)
 
 

@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
+use gripcore::log::Log;
 use gripcore::Params;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -24,27 +25,52 @@ create_exception!(
     "An invalid configuration field: names the field, its value and the rule."
 );
 
-/// Validate a config dict into core parameters (and the warnings it deserves).
-fn params(cfg: &Bound<'_, PyAny>) -> PyResult<(Params, Vec<String>)> {
+/// A validated run: parameters, the warnings they deserve, and its preallocated log.
+struct Prepared {
+    params: Params,
+    warnings: Vec<String>,
+    log: Log,
+}
+
+/// Validate a config dict into core parameters and allocate the run's log.
+fn prepare(cfg: &Bound<'_, PyAny>) -> PyResult<Prepared> {
     let config = convert::config_from_dict(cfg)?;
-    let p = Params::new(config).map_err(|e| ConfigError::new_err(e.to_string()))?;
-    let warnings = gripcore::warnings::warnings(&p)
+    let params = Params::new(config).map_err(|e| ConfigError::new_err(e.to_string()))?;
+    let warnings = gripcore::warnings::warnings(&params)
         .map(|w| w.to_string())
         .collect();
-    Ok((p, warnings))
+    let n = params.sim().log_len();
+    let log = Log::try_with_capacity(n).map_err(|_| {
+        ConfigError::new_err(format!(
+            "sim.log_every is too small for this run: its log of {n} samples would need {:.3} GB, \
+             more than can be allocated; raise sim.log_every or shorten sim.t_end",
+            Log::bytes_for(n) / 1e9
+        ))
+    })?;
+    Ok(Prepared {
+        params,
+        warnings,
+        log,
+    })
 }
 
 /// Run one simulation. The GIL is released for the run; Ctrl-C is polled while it goes.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let (p, warnings) = params(cfg)?;
+    let Prepared {
+        params,
+        warnings,
+        log,
+    } = prepare(cfg)?;
     let mut interrupt: Option<PyErr> = None;
     let run = py.detach(|| {
-        run::run(&p, || match Python::attach(|py| py.check_signals()) {
-            Ok(()) => true,
-            Err(e) => {
-                interrupt = Some(e);
-                false
+        run::run(&params, log, || {
+            match Python::attach(|py| py.check_signals()) {
+                Ok(()) => true,
+                Err(e) => {
+                    interrupt = Some(e);
+                    false
+                }
             }
         })
     });
@@ -65,7 +91,7 @@ fn simulate_many<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let mut all = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
-        let (p, w) = params(c).map_err(|e| {
+        let prepared = prepare(c).map_err(|e| {
             let msg = e.value(py).to_string();
             if e.is_instance_of::<ConfigError>(py) {
                 ConfigError::new_err(format!("configs[{i}]: {msg}"))
@@ -73,7 +99,7 @@ fn simulate_many<'py>(
                 e
             }
         })?;
-        all.push((p, w));
+        all.push(prepared);
     }
     if threads == Some(0) {
         return Err(ConfigError::new_err("threads must be >= 1 or None, got 0"));
@@ -87,15 +113,32 @@ fn simulate_many<'py>(
     let runs = py.detach(|| {
         std::thread::scope(|scope| {
             let (done, finished) = mpsc::channel();
-            let (pool, all, stop) = (&pool, &all, &stop);
+            let (pool, stop) = (&pool, &stop);
             let worker = scope.spawn(move || {
-                let runs = pool.install(|| all.par_iter().map(|(p, _)| run::run(p, || !stop.load(Ordering::Relaxed))).collect::<Vec<_>>());
+                let runs = pool.install(|| {
+                    all.into_par_iter()
+                        .map(
+                            |Prepared {
+                                 params,
+                                 warnings,
+                                 log,
+                             }| {
+                                (
+                                    run::run(&params, log, || !stop.load(Ordering::Relaxed)),
+                                    warnings,
+                                )
+                            },
+                        )
+                        .collect::<Vec<_>>()
+                });
                 // The receiver may be gone only if the caller stopped waiting; nothing to do then.
                 let _ = done.send(());
                 runs
             });
             // Wake at once when the batch is done; every 20 ms otherwise, to poll Ctrl-C.
-            while let Err(RecvTimeoutError::Timeout) = finished.recv_timeout(Duration::from_millis(20)) {
+            while let Err(RecvTimeoutError::Timeout) =
+                finished.recv_timeout(Duration::from_millis(20))
+            {
                 if let Err(e) = Python::attach(|py| py.check_signals()) {
                     interrupt = Some(e);
                     stop.store(true, Ordering::Relaxed);
@@ -110,8 +153,7 @@ fn simulate_many<'py>(
     let runs = runs
         .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("a batch worker thread failed"))?;
     runs.into_iter()
-        .zip(all.iter())
-        .map(|(r, (_, w))| output::to_dict(py, r, w))
+        .map(|(r, w)| output::to_dict(py, r, &w))
         .collect()
 }
 

@@ -16,19 +16,23 @@ pub struct Run {
     pub outcome: Outcome,
 }
 
-fn run_with<C: Controller>(p: &Params, controller: C, keep_going: impl FnMut() -> bool) -> Run {
-    let mut log = Log::with_capacity(p.sim().log_len());
+fn run_with<C: Controller>(
+    p: &Params,
+    mut log: Log,
+    controller: C,
+    keep_going: impl FnMut() -> bool,
+) -> Run {
     let mut sim = ClosedLoop::new(p, controller);
     let outcome = sim.run(&mut log, keep_going);
     Run { log, outcome }
 }
 
-/// Run the configured controller.
-pub fn run(p: &Params, keep_going: impl FnMut() -> bool) -> Run {
+/// Run the configured controller into a log preallocated for it.
+pub fn run(p: &Params, log: Log, keep_going: impl FnMut() -> bool) -> Run {
     match p.controller().kind {
-        ControllerKind::Pd => run_with(p, Pd::new(p), keep_going),
-        ControllerKind::Pid => run_with(p, Pid::new(p), keep_going),
-        ControllerKind::Exact => run_with(p, Exact::new(p), keep_going),
-        ControllerKind::Critic => run_with(p, Critic::new(p), keep_going),
+        ControllerKind::Pd => run_with(p, log, Pd::new(p), keep_going),
+        ControllerKind::Pid => run_with(p, log, Pid::new(p), keep_going),
+        ControllerKind::Exact => run_with(p, log, Exact::new(p), keep_going),
+        ControllerKind::Critic => run_with(p, log, Critic::new(p), keep_going),
     }
 }

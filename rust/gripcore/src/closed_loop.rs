@@ -30,8 +30,23 @@ pub enum Mode {
 /// A position beyond this (m) is physically absurd for a gripper: the run has diverged.
 pub const POSITION_BOUND: f64 = 1e3;
 
-/// Steps between two calls of the run's `keep_going` poll.
+/// Plant RK4 steps between two calls of the run's `keep_going` poll.
 pub const POLL_EVERY: u64 = 1 << 14;
+
+/// The first non-finite value of a sample's command or `f(h)`, as a divergence at `t`.
+fn sample_divergence(t: f64, cmd: &Command, f_true: &Vector6) -> Option<Divergence> {
+    let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
+    let found = bad(&cmd.tau)
+        .or_else(|| bad(&cmd.f_hat))
+        .map(|axis| (axis, Quantity::Torque))
+        .or_else(|| bad(f_true).map(|axis| (axis, Quantity::Model)));
+    found.map(|(axis, quantity)| Divergence {
+        t,
+        axis,
+        quantity,
+        reason: Reason::NotFinite,
+    })
+}
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -229,17 +244,29 @@ impl<C: Controller> ClosedLoop<C> {
                 Quantity::Position => x.q.get(axis).is_some_and(|q| q.is_finite()),
                 _ => false,
             };
-            Divergence { t, axis, quantity, reason: if finite { Reason::OutOfBounds } else { Reason::NotFinite } }
+            Divergence {
+                t,
+                axis,
+                quantity,
+                reason: if finite {
+                    Reason::OutOfBounds
+                } else {
+                    Reason::NotFinite
+                },
+            }
         })
     }
 
-    /// Run to the end (or until `keep_going` returns false, polled every [`POLL_EVERY`]
-    /// steps, or until the state diverges), logging `t = 0` and every `log_every`-th step.
+    /// Run to the end (or until `keep_going` returns false, polled about every
+    /// [`POLL_EVERY`] plant steps, or until the state, the command or `f(h)` stops being
+    /// finite), logging `t = 0` and every `log_every`-th step.
     pub fn run<S: Sink>(&mut self, sink: &mut S, mut keep_going: impl FnMut() -> bool) -> Outcome {
         let mut acc = MetricsAccumulator::new(self.settling_band);
         let log_every = u64::from(self.sim.log_every);
         let mut interrupted = false;
-        let mut divergence = None;
+        let mut divergence;
+        // Poll after about POLL_EVERY plant RK4 steps, whatever the substeps.
+        let poll_every = (POLL_EVERY / u64::from(self.sim.substeps)).max(1);
         loop {
             let k = self.step;
             let t = self.time(k);
@@ -257,6 +284,12 @@ impl<C: Controller> ClosedLoop<C> {
             };
             let d = &s.setpoint.desired;
             let f_true = self.f_true(&x, &s.plant, d);
+            // A finite state can still give a non-finite command or f(h): stop before it
+            // reaches the log or the metrics.
+            divergence = sample_divergence(t, &cmd, &f_true);
+            if divergence.is_some() {
+                break;
+            }
             let e = x.q - d.q;
             let penetration = self.plant.contact.penetration(&x.q);
             acc.observe(&Observation {
@@ -290,7 +323,7 @@ impl<C: Controller> ClosedLoop<C> {
             if divergence.is_some() {
                 break;
             }
-            if self.step % POLL_EVERY == 0 && !keep_going() {
+            if self.step % poll_every == 0 && !keep_going() {
                 interrupted = true;
                 break;
             }

@@ -43,6 +43,10 @@ pub enum Quantity {
     Bristle,
     /// The controller's own state (NN weights, critic, integrators, observer).
     Controller,
+    /// The controller's torque `tau` (or its estimate `f_hat`) at a finite state.
+    Torque,
+    /// The true `f(h)` (3.13) at a finite state.
+    Model,
 }
 
 impl Quantity {
@@ -53,6 +57,8 @@ impl Quantity {
             Quantity::Velocity => "v",
             Quantity::Bristle => "z",
             Quantity::Controller => "controller state",
+            Quantity::Torque => "tau",
+            Quantity::Model => "f(h)",
         }
     }
 }
@@ -79,11 +85,17 @@ pub struct Divergence {
     pub reason: Reason,
 }
 
-
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let axis = crate::AXIS_NAMES.get(self.axis).copied().unwrap_or("?");
-        write!(f, "simulation diverged at t={} s on axis {} ({}): {} ", self.t, self.axis, axis, self.quantity.name())?;
+        write!(
+            f,
+            "simulation diverged at t={} s on axis {} ({}): {} ",
+            self.t,
+            self.axis,
+            axis,
+            self.quantity.name()
+        )?;
         match self.reason {
             Reason::NotFinite => write!(f, "is not finite"),
             Reason::OutOfBounds => write!(f, "is beyond {} m", crate::closed_loop::POSITION_BOUND),

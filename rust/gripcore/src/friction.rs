@@ -48,7 +48,14 @@ impl<T: Real> LugreAxis<T> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> LugreAxis<U> {
         let c = |x: T| U::of(x.to_f64());
-        LugreAxis { sigma0: c(self.sigma0), sigma1: c(self.sigma1), fv: c(self.fv), fc: c(self.fc), fs: c(self.fs), vs: c(self.vs) }
+        LugreAxis {
+            sigma0: c(self.sigma0),
+            sigma1: c(self.sigma1),
+            fv: c(self.fv),
+            fc: c(self.fc),
+            fs: c(self.fs),
+            vs: c(self.vs),
+        }
     }
 }
 

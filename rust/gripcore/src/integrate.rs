@@ -11,7 +11,10 @@ pub trait State: Copy + core::fmt::Debug {
     #[inline]
     fn combine4(&self, w: [f64; 4], k: [&Self; 4]) -> Self {
         let [k1, k2, k3, k4] = k;
-        self.axpy(w[0], k1).axpy(w[1], k2).axpy(w[2], k3).axpy(w[3], k4)
+        self.axpy(w[0], k1)
+            .axpy(w[1], k2)
+            .axpy(w[2], k3)
+            .axpy(w[3], k4)
     }
     /// Index of the first non-finite component, if any.
     fn first_non_finite(&self) -> Option<usize>;
@@ -67,7 +70,10 @@ impl<A: State, B: State> State for (A, B) {
     #[inline]
     fn combine4(&self, w: [f64; 4], k: [&Self; 4]) -> Self {
         let [k1, k2, k3, k4] = k;
-        (self.0.combine4(w, [&k1.0, &k2.0, &k3.0, &k4.0]), self.1.combine4(w, [&k1.1, &k2.1, &k3.1, &k4.1]))
+        (
+            self.0.combine4(w, [&k1.0, &k2.0, &k3.0, &k4.0]),
+            self.1.combine4(w, [&k1.1, &k2.1, &k3.1, &k4.1]),
+        )
     }
     fn first_non_finite(&self) -> Option<usize> {
         self.0

@@ -77,7 +77,8 @@ mod heap {
     }
 
     impl Log {
-        /// Room for `n` samples, allocated once.
+        /// Room for `n` samples, allocated once (aborts if the memory cannot be had:
+        /// see [`Log::try_with_capacity`]).
         pub fn with_capacity(n: usize) -> Self {
             let six = || Vec::with_capacity(n * crate::AXES);
             Log {
@@ -98,6 +99,42 @@ mod heap {
                 f_hat: six(),
                 weights_norm: Vec::with_capacity(n),
             }
+        }
+
+        /// Room for `n` samples, or an error if the memory cannot be had.
+        pub fn try_with_capacity(n: usize) -> Result<Self, std::collections::TryReserveError> {
+            let mut log = Log::default();
+            let per_axis = n.saturating_mul(crate::AXES);
+            log.t.try_reserve_exact(n)?;
+            log.weights_norm.try_reserve_exact(n)?;
+            for buf in log.per_axis_mut() {
+                buf.try_reserve_exact(per_axis)?;
+            }
+            Ok(log)
+        }
+
+        /// Bytes a log of `n` samples takes.
+        pub fn bytes_for(n: usize) -> f64 {
+            n as f64 * (2 + 14 * crate::AXES) as f64 * 8.0
+        }
+
+        fn per_axis_mut(&mut self) -> [&mut Vec<f64>; 14] {
+            [
+                &mut self.q,
+                &mut self.q_des,
+                &mut self.v,
+                &mut self.v_des,
+                &mut self.z,
+                &mut self.force,
+                &mut self.force_des,
+                &mut self.tau,
+                &mut self.tau_pd,
+                &mut self.tau_nn,
+                &mut self.tau_robust,
+                &mut self.tau_force,
+                &mut self.f_true,
+                &mut self.f_hat,
+            ]
         }
 
         /// Number of samples stored.

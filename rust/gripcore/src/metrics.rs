@@ -46,12 +46,49 @@ pub struct Metrics {
     pub rms_nn_error: f64,
 }
 
+/// A sum of squares kept as `scale^2 * ssq`, so that it cannot overflow for any finite
+/// terms (the scaling of LAPACK's `dnrm2`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SumOfSquares {
+    scale: f64,
+    ssq: f64,
+}
+
+impl SumOfSquares {
+    const ZERO: SumOfSquares = SumOfSquares {
+        scale: 0.0,
+        ssq: 0.0,
+    };
+
+    #[inline]
+    fn add(&mut self, v: &Vector6) {
+        let a = v.amax();
+        if a == 0.0 {
+            return;
+        }
+        let s = (v / a).norm_squared(); // in [1, 6]
+        if a > self.scale {
+            let r = self.scale / a;
+            self.ssq = self.ssq * r * r + s;
+            self.scale = a;
+        } else {
+            let r = a / self.scale;
+            self.ssq += s * r * r;
+        }
+    }
+
+    /// `sqrt(sum / n)`.
+    fn rms(&self, n: f64) -> f64 {
+        self.scale * libm::sqrt(self.ssq / n)
+    }
+}
+
 /// Accumulates [`Metrics`] one observation at a time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MetricsAccumulator {
     m: Metrics,
-    sum_e2: f64,
-    sum_nn2: f64,
+    sum_e2: SumOfSquares,
+    sum_nn2: SumOfSquares,
     count: u64,
     settle_pending: bool,
 }
@@ -73,8 +110,8 @@ impl MetricsAccumulator {
                 max_penetration: 0.0,
                 rms_nn_error: 0.0,
             },
-            sum_e2: 0.0,
-            sum_nn2: 0.0,
+            sum_e2: SumOfSquares::ZERO,
+            sum_nn2: SumOfSquares::ZERO,
             count: 0,
             settle_pending: false,
         }
@@ -85,8 +122,8 @@ impl MetricsAccumulator {
     pub fn observe(&mut self, o: &Observation<'_>) {
         let m = &mut self.m;
         let e_max = o.e.amax();
-        self.sum_e2 += o.e.norm_squared();
-        self.sum_nn2 += o.nn_error.norm_squared();
+        self.sum_e2.add(o.e);
+        self.sum_nn2.add(o.nn_error);
         self.count += 1;
         m.max_tracking_error = m.max_tracking_error.max(e_max);
         if o.t >= 1.0 {
@@ -119,8 +156,8 @@ impl MetricsAccumulator {
     pub fn metrics(&self) -> Metrics {
         let mut m = self.m;
         let n = (self.count.max(1) * crate::AXES as u64) as f64;
-        m.rms_tracking_error = libm::sqrt(self.sum_e2 / n);
-        m.rms_nn_error = libm::sqrt(self.sum_nn2 / n);
+        m.rms_tracking_error = self.sum_e2.rms(n);
+        m.rms_nn_error = self.sum_nn2.rms(n);
         if self.settle_pending {
             m.settling_time = f64::INFINITY;
         }
@@ -165,5 +202,31 @@ mod tests {
         assert!((m.max_penetration - 0.005).abs() < 1e-15);
         let want = ((16.0 * 0.01 + 15.0 * 1e-6) / 31.0_f64).sqrt();
         assert!((m.rms_tracking_error - want).abs() < 1e-12);
+    }
+
+    /// The RMS of huge finite errors is finite (no overflow of the sum of squares).
+    #[test]
+    fn rms_of_huge_values_does_not_overflow() {
+        let mut acc = MetricsAccumulator::new(0.01);
+        let z = Vector6::zeros();
+        for k in 0..10 {
+            let e = Vector6::repeat(1e300 * (1.0 + k as f64));
+            acc.observe(&Observation {
+                t: k as f64,
+                e: &e,
+                lambda: &z,
+                lambda_d: &z,
+                penetration: &z,
+                nn_error: &e,
+            });
+        }
+        let want = 1e300 * ((1..=10).map(|k| (k * k) as f64).sum::<f64>() / 10.0).sqrt();
+        let m = acc.metrics();
+        assert!(
+            (m.rms_tracking_error / want - 1.0).abs() < 1e-12,
+            "{}",
+            m.rms_tracking_error
+        );
+        assert!((m.rms_nn_error / want - 1.0).abs() < 1e-12);
     }
 }

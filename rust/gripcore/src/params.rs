@@ -358,6 +358,9 @@ pub struct Params {
     sim: SimParams,
 }
 
+/// Shortest path a reference may take, s (its acceleration goes as 1 / duration^2).
+pub const MIN_DURATION: f64 = 1e-6;
+
 /// Largest number of steps a run may take (about 10^12: hours of wall time).
 pub const MAX_STEPS: f64 = 1e12;
 
@@ -457,7 +460,19 @@ impl Params {
         let mass = g.J_G.zip_zip_map(&g.m, &g.gamma, |j, m, gamma| {
             g.mass_formula.mass(j, m, gamma)
         });
-        positive("gripper (axis mass M of (3.7a))", &mass)?;
+        // M of (3.7a) overflows (or vanishes) only through a tiny or huge gamma: name it.
+        for (i, (&mi, &gi)) in mass.iter().zip(g.gamma.iter()).enumerate() {
+            if !(mi.is_finite() && mi > 0.0) {
+                let rule =
+                    "gives (with gripper.J_G and gripper.m) no finite axis mass M > 0 in (3.7a)";
+                return Err(ConfigError {
+                    field: "gripper.gamma",
+                    index: Some(i),
+                    value: gi,
+                    rule,
+                });
+            }
+        }
         // [friction]
         let f = &c.friction;
         positive("friction.sigma0", &f.sigma0)?;
@@ -482,8 +497,8 @@ impl Params {
         scalar(
             "reference.duration",
             c.reference.duration,
-            c.reference.duration > 0.0,
-            "must be > 0",
+            c.reference.duration >= MIN_DURATION,
+            "must be >= 1e-6 s",
         )?;
         // [force]
         non_negative("force.desired", &c.force.desired)?;

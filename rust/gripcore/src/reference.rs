@@ -26,7 +26,11 @@ pub struct Desired<T: Real = f64> {
 impl Desired<f64> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Desired<U> {
-        Desired { q: crate::cast6(&self.q), v: crate::cast6(&self.v), a: crate::cast6(&self.a) }
+        Desired {
+            q: crate::cast6(&self.q),
+            v: crate::cast6(&self.v),
+            a: crate::cast6(&self.a),
+        }
     }
 }
 

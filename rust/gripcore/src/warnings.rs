@@ -64,7 +64,11 @@ pub fn fastest_time_constant(p: &Params) -> f64 {
     let rate = damping
         .component_div(&mass)
         .zip_map(&stiffness.component_div(&mass), |d, s| d.max(libm::sqrt(s)));
-    let leakage = if k.kind == ControllerKind::Critic { k.kappa * k.Gamma } else { 0.0 };
+    let leakage = if k.kind == ControllerKind::Critic {
+        k.kappa * k.Gamma
+    } else {
+        0.0
+    };
     1.0 / rate.max().max(leakage)
 }
 

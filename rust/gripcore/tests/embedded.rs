@@ -32,10 +32,19 @@ fn control_updates_and_plant_steps_do_not_allocate() {
         for k in 0..100_000u32 {
             let t = f64::from(k) * 1e-3;
             let e = plant.eval(&x);
-            let m = Measurement { q: x.q, v: x.v, lambda: e.lambda };
-            let s = Setpoint { desired: p.reference().at(t % 12.0), lambda_d: *p.lambda_d() };
+            let m = Measurement {
+                q: x.q,
+                v: x.v,
+                lambda: e.lambda,
+            };
+            let s = Setpoint {
+                desired: p.reference().at(t % 12.0),
+                lambda_d: *p.lambda_d(),
+            };
             let cmd = ctrl.update(&m, &Truth::unknown(), &s);
-            x = rk4(&x, 1e-3, |_, y| plant.derivative(y, &plant.eval(y), &cmd.tau, &Vector6::zeros()));
+            x = rk4(&x, 1e-3, |_, y| {
+                plant.derivative(y, &plant.eval(y), &cmd.tau, &Vector6::zeros())
+            });
         }
     });
     assert_eq!(info.count_total, 0, "{info:?}");
@@ -64,9 +73,19 @@ fn sizes_in_memory() {
     let c32 = SampledController::new(Critic::new(&p).cast::<f32>(), 1e-3);
     let s64 = core::mem::size_of_val(&c64);
     let s32 = core::mem::size_of_val(&c32);
-    println!("SampledController<Critic<f64>>: {s64} bytes (state {} bytes)", core::mem::size_of::<CriticState<f64>>());
-    println!("SampledController<Critic<f32>>: {s32} bytes (state {} bytes)", core::mem::size_of::<CriticState<f32>>());
-    println!("PlantState: {} bytes; RK4 step of the plant holds 4 stages + 1 trial state: {} bytes", core::mem::size_of::<PlantState>(), 5 * core::mem::size_of::<PlantState>());
+    println!(
+        "SampledController<Critic<f64>>: {s64} bytes (state {} bytes)",
+        core::mem::size_of::<CriticState<f64>>()
+    );
+    println!(
+        "SampledController<Critic<f32>>: {s32} bytes (state {} bytes)",
+        core::mem::size_of::<CriticState<f32>>()
+    );
+    println!(
+        "PlantState: {} bytes; RK4 step of the plant holds 4 stages + 1 trial state: {} bytes",
+        core::mem::size_of::<PlantState>(),
+        5 * core::mem::size_of::<PlantState>()
+    );
     assert_eq!(core::mem::size_of::<CriticState<f64>>(), (24 * 6 + 12) * 8);
     assert_eq!(core::mem::size_of::<CriticState<f32>>(), (24 * 6 + 12) * 4);
     assert!(s32 < s64);
@@ -87,8 +106,17 @@ fn f32_critic_tracks_the_f64_critic() {
     let p = case2(Mode::Sampled);
     let a = final_log(&p, Critic::new(&p));
     let b = final_log(&p, InScalar::new(Critic::new(&p).cast::<f32>()));
-    let dq = a.q.iter().zip(&b.q).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-    let dtau = a.tau.iter().zip(&b.tau).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let dq =
+        a.q.iter()
+            .zip(&b.q)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+    let dtau = a
+        .tau
+        .iter()
+        .zip(&b.tau)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
     println!("f32 vs f64 critic, Case 2: max |dq| = {dq:e} m, max |dtau| = {dtau:e} N");
     assert!(dq > 0.0, "the f32 controller must actually round");
     assert!(dq < 1e-8, "max |dq| = {dq} m");

@@ -10,8 +10,7 @@
 //!   gains and inputs (Kv * r, W^T phi, phi s^T) legitimately overflow f64 (or f32):
 //!   only "no panic" is required there.
 //!
-//! Known defects are pinned by `#[should_panic]` tests named `defect_*`: each fails (panics)
-//! today and will "fail to panic" once the defect is fixed; then drop the attribute.
+//! The defects this fuzz found are fixed; the tests at the end keep each one fixed.
 //!
 //! The runs are deterministic (a fixed proptest seed, no failure persistence files).
 #![allow(
@@ -362,9 +361,8 @@ fn check_error(e: &ConfigError) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// KNOWN DEFECT (see `defect_mass_overflow_error_names_a_config_field`): the derived-mass
-/// check of params.rs names no config field.
-const KNOWN_UNDOTTED: [&str; 1] = ["gripper (axis mass M of (3.7a))"];
+/// Error fields that are not a single `section.field` (none: every error names its field).
+const KNOWN_UNDOTTED: [&str; 0] = [];
 
 fn run_with<C: Controller>(p: &Params, c: C) -> (Outcome, Log) {
     let mut log = Log::with_capacity(p.sim().log_len());
@@ -464,9 +462,9 @@ fn validate_and_run(case: &Case) -> Result<Option<(Params, Outcome, Log)>, TestC
     prop_assert!(!out.interrupted);
     match out.divergence {
         Some(d) => {
-            prop_assert!(d.axis < 6 && d.t.is_finite() && d.t > 0.0, "{d:?}");
+            prop_assert!(d.axis < 6 && d.t.is_finite() && d.t >= 0.0, "{d:?}");
             prop_assert!(!d.to_string().is_empty());
-            prop_assert!(out.steps >= 1 && out.steps <= sim.steps);
+            prop_assert!(out.steps <= sim.steps);
             prop_assert!(log.len() <= sim.log_len());
         }
         None => {
@@ -482,12 +480,13 @@ proptest! {
 
     /// The whole f64 range (NaN, inf, 1e308, subnormals) in up to three fields: validation
     /// refuses naming a `section.field`, or accepts and the run ends without a panic,
-    /// reporting the divergence or taking every step. (Finiteness of what a finite-but-
-    /// absurd config produces is not asserted here: see the `defect_*` tests; it is
-    /// asserted for moderate magnitudes below.)
+    /// reporting the divergence or taking every step, and its log is finite.
     #[test]
     fn params_refuse_by_name_or_run_without_panic(case in cases(any_value())) {
-        validate_and_run(&case)?;
+        if let Some((_, _, log)) = validate_and_run(&case)? {
+            let bad = first_non_finite_in_log(&log);
+            prop_assert!(bad.is_none(), "log {:?} not finite", bad);
+        }
     }
 
     /// Finite values of magnitude in [1e-6, 1e6] (or 0), NaN, inf and negatives in up to
@@ -722,7 +721,7 @@ proptest! {
     }
 }
 
-// ------------------------------------------------------------------ known defects
+// ------------------------------------------------------------------ fixed defects
 
 fn short(mut c: Config) -> Config {
     c.sim.t_end = 0.01;
@@ -730,89 +729,52 @@ fn short(mut c: Config) -> Config {
     c
 }
 
-/// params.rs (`Params::new`): the derived mass check is named
-/// "gripper (axis mass M of (3.7a))", not a config field; with gamma = 1e-300 the user is
-/// told "gripper (axis mass M of (3.7a))[0] must be finite, got inf" and not which field to
-/// change (`gripper.gamma` or `gripper.J_G`).
+/// The derived mass (3.7a) overflows only through gamma: the error names `gripper.gamma`.
 #[test]
-#[should_panic(expected = "not a section.field path")]
-fn defect_mass_overflow_error_names_a_config_field() {
+fn mass_overflow_error_names_a_config_field() {
     let mut c = Config::default();
     c.gripper.gamma = Vector6::repeat(1e-300);
     let e = Params::new(c).expect_err("the mass overflows");
-    let head = e.field.split_whitespace().next().unwrap_or("");
-    assert!(
-        is_config_path(head),
-        "field {:?} is not a section.field path",
-        e.field
-    );
+    assert_eq!(e.field, "gripper.gamma");
+    assert!(e.to_string().starts_with("gripper.gamma[0] "), "{e}");
 }
 
-/// reference.rs (`Reference::at`, min-jerk): `a_d = (...) / (t_total * t_total)` is 0/0 =
-/// NaN at t = 0 when `duration^2` underflows; `Params::new` accepts `duration = 1e-300`
-/// (> 0) and the run reports no divergence (the check looks at the state only), so NaN
-/// reaches `f_true` and `rms_nn_error`.
+/// min-jerk's acceleration goes as 1 / duration^2: a duration below 1e-6 s is refused.
 #[test]
-#[should_panic(expected = "not finite")]
-fn defect_min_jerk_with_a_tiny_duration_has_a_nan_acceleration() {
+fn a_vanishing_reference_duration_is_refused() {
     let mut c = short(Config::default());
     c.reference.kind = ReferenceKind::MinJerk;
     c.reference.duration = 1e-300;
-    let p = Params::new(c).expect("accepted today");
-    let (out, log) = run(&p);
-    assert!(
-        out.divergence.is_none(),
-        "reported as a divergence: fine, then check the log"
-    );
-    assert!(
-        out.metrics.rms_nn_error.is_finite(),
-        "rms_nn_error = {} is not finite",
-        out.metrics.rms_nn_error
-    );
-    assert!(
-        first_non_finite_in_log(&log).is_none(),
-        "log {:?} not finite",
-        first_non_finite_in_log(&log)
-    );
+    let e = Params::new(c).expect_err("refused");
+    assert_eq!(e.field, "reference.duration");
 }
 
-/// closed_loop.rs (`ClosedLoop::run`): sample k is logged with the command computed from
-/// the (finite) state before `check` runs, and `check` looks only at the state; so a
-/// non-finite command reaches the log of a diverged run. Here control/force.rs
-/// (`ForceLoop::torque`) gates with a multiplication: before contact
-/// `(lambda_d + Kf lambda_e) * 0 = inf * 0 = NaN` for `force.desired = 1e308`.
+/// A shut force gate gives 0 even for an infinite force term, and a non-finite command
+/// from a finite state stops the run before it reaches the log.
 #[test]
-#[should_panic(expected = "not finite")]
-fn defect_non_finite_command_is_logged_before_the_divergence() {
+fn no_non_finite_value_reaches_the_log() {
     let mut c = short(Config::default());
     c.force.desired = Vector6::repeat(1e308);
-    let p = Params::new(c).expect("accepted");
-    let (out, log) = run(&p);
-    assert!(out.divergence.is_some());
-    let bad = first_non_finite_in_log(&log);
-    assert!(
-        bad.is_none(),
-        "the log of a diverged run: {bad:?} not finite"
-    );
+    let (_, log) = run(&Params::new(c).expect("accepted"));
+    assert!(first_non_finite_in_log(&log).is_none());
+    let mut c = short(Config::default());
+    c.controller.kind = gripcore::control::ControllerKind::Critic;
+    c.controller.P = Vector6::repeat(1e300);
+    let (out, log) = run(&Params::new(c).expect("accepted"));
+    assert!(first_non_finite_in_log(&log).is_none(), "{out:?}");
 }
 
-/// metrics.rs (`MetricsAccumulator::observe`): the RMS accumulators sum squares, so a
-/// valid but huge mass (`gripper.m = 1e300` kg, accepted: only `>= 0` and finite is
-/// required) makes `f_true ~ 1e299` and `rms_nn_error = inf` in a run that reports no
-/// divergence (|e| > 1e154 does the same to `rms_tracking_error`). Either scale the
-/// accumulation or bound the mass in `Params::new`.
+/// The RMS metrics of a huge but valid mass are finite (scaled sums of squares).
 #[test]
-#[should_panic(expected = "rms_nn_error")]
-fn defect_rms_metrics_overflow_for_a_huge_but_valid_mass() {
+fn rms_metrics_do_not_overflow_for_a_huge_but_valid_mass() {
     let mut c = short(Config::default());
     c.gripper.m = Vector6::repeat(1e300);
-    let p = Params::new(c).expect("accepted");
-    let (out, log) = run(&p);
+    let (out, log) = run(&Params::new(c).expect("accepted"));
     assert!(out.divergence.is_none());
     assert!(first_non_finite_in_log(&log).is_none());
-    let m = out.metrics.rms_nn_error;
     assert!(
-        m.is_finite(),
-        "rms_nn_error = {m} in a run without divergence"
+        out.metrics.rms_nn_error.is_finite(),
+        "{}",
+        out.metrics.rms_nn_error
     );
 }

@@ -38,7 +38,10 @@ fn pd_without_friction_or_contact_matches_closed_form() {
     let (kv, lam) = (20.0, 5.0);
     let wn = (kv * lam / m).sqrt();
     let zeta = kv / (2.0 * (kv * lam * m).sqrt());
-    assert!(zeta < 1.0, "the paper's gains on the reflected mass are underdamped");
+    assert!(
+        zeta < 1.0,
+        "the paper's gains on the reflected mass are underdamped"
+    );
     let wd = wn * (1.0 - zeta * zeta).sqrt();
     let mut worst: f64 = 0.0;
     for k in 0..log.len() {
@@ -71,7 +74,11 @@ fn exact_controller_makes_r_decay_exponentially() {
         for i in 0..6 {
             let r0 = -p.reference().end[i] / 10.0;
             let want = r0 * (-20.0 * t / m).exp();
-            assert!((r[i] - want).abs() < 1e-9 * r0.abs(), "t={t} axis {i}: r={} want {want}", r[i]);
+            assert!(
+                (r[i] - want).abs() < 1e-9 * r0.abs(),
+                "t={t} axis {i}: r={} want {want}",
+                r[i]
+            );
         }
         assert!(row(&log.force, k).iter().all(|&l| l == 0.0));
     }
@@ -111,7 +118,10 @@ fn sampled_mode_converges_to_continuous() {
         }
         for w in devs.windows(2) {
             let ratio = w[0] / w[1];
-            assert!((5.0..20.0).contains(&ratio), "{kind:?}: deviations {devs:?} do not shrink at first order");
+            assert!(
+                (5.0..20.0).contains(&ratio),
+                "{kind:?}: deviations {devs:?} do not shrink at first order"
+            );
         }
         assert!(devs[2] < 1e-4, "{kind:?}: {devs:?}");
     }
@@ -147,7 +157,10 @@ fn log_layout_and_torque_breakdown() {
     assert_eq!(log.len(), 1000 / 7 + 1);
     assert_eq!(log.t[1], 7e-3);
     for k in 0..log.len() {
-        let sum = row(&log.tau_pd, k) + row(&log.tau_nn, k) + row(&log.tau_robust, k) + row(&log.tau_force, k);
+        let sum = row(&log.tau_pd, k)
+            + row(&log.tau_nn, k)
+            + row(&log.tau_robust, k)
+            + row(&log.tau_force, k);
         assert!((sum - row(&log.tau, k)).amax() < 1e-12);
     }
 }

@@ -176,14 +176,24 @@ impl Critic {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
-        Critic { gains: c.gains, inv_mass: p.plant().inv_mass, force: p.force_loop(), params: c.critic }
+        Critic {
+            gains: c.gains,
+            inv_mass: p.plant().inv_mass,
+            force: p.force_loop(),
+            params: c.critic,
+        }
     }
 }
 
 impl<T: Real> Critic<T> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Critic<U> {
-        Critic { gains: self.gains.cast(), inv_mass: recast(&self.inv_mass), force: self.force.cast(), params: self.params.cast() }
+        Critic {
+            gains: self.gains.cast(),
+            inv_mass: recast(&self.inv_mass),
+            force: self.force.cast(),
+            params: self.params.cast(),
+        }
     }
 
     /// The robust term (3.28) with boundary layer: `-K s / (|s| + eps)`, and 0 at `s = 0`.
@@ -202,11 +212,21 @@ impl<T: Real> Controller<T> for Critic<T> {
     type State = CriticState<T>;
 
     fn initial_state(&self) -> CriticState<T> {
-        CriticState { w: Weights::zeros(), rho: Vec6::zeros(), z_hat: Vec6::zeros() }
+        CriticState {
+            w: Weights::zeros(),
+            rho: Vec6::zeros(),
+            z_hat: Vec6::zeros(),
+        }
     }
 
     #[inline(always)]
-    fn evaluate(&self, x: &CriticState<T>, m: &Measurement<T>, truth: &Truth<T>, sp: &Setpoint<T>) -> (Command<T>, CriticState<T>) {
+    fn evaluate(
+        &self,
+        x: &CriticState<T>,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        sp: &Setpoint<T>,
+    ) -> (Command<T>, CriticState<T>) {
         let cp = &self.params;
         let err = self.gains.errors(m, sp);
         let z_hat = match cp.z_source {
@@ -231,7 +251,7 @@ impl<T: Real> Controller<T> for Critic<T> {
         let robust = self.robust(&s); // (3.28)
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
         let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat); // (3.24)
-        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
+                                                                                            // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
         let mut w_dot = phi * s.transpose();
         let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
         w_dot.zip_apply(&x.w, |wd, w| *wd = gamma * *wd - leak * w);
@@ -272,16 +292,33 @@ mod tests {
     #[test]
     fn critic_without_learning_critic_or_robust_term_is_pd() {
         let mut cfg = Config::default();
-        (cfg.controller.Gamma, cfg.controller.P, cfg.controller.K) = (0.0, Vector6::zeros(), Vector6::zeros());
+        (cfg.controller.Gamma, cfg.controller.P, cfg.controller.K) =
+            (0.0, Vector6::zeros(), Vector6::zeros());
         let p = Params::new(cfg).unwrap();
         let (critic, pd) = (Critic::new(&p), Pd::new(&p));
         let x = critic.initial_state();
         for k in 0..50 {
             let a = k as f64 * 0.37;
-            let wave = |phase: f64, scale: f64| Vector6::from_fn(|i, _| scale * libm::sin(a + phase + i as f64));
-            let m = Measurement { q: wave(0.0, 0.04), v: wave(1.0, 0.01), lambda: wave(2.0, 1.0).map(|l| l.max(0.0)) };
-            let s = Setpoint { desired: Desired { q: wave(3.0, 0.04), v: wave(4.0, 0.005), a: wave(5.0, 0.001) }, lambda_d: Vector6::repeat(0.5) };
-            let truth = Truth { z: wave(6.0, 0.1), friction: wave(7.0, 0.1) };
+            let wave = |phase: f64, scale: f64| {
+                Vector6::from_fn(|i, _| scale * libm::sin(a + phase + i as f64))
+            };
+            let m = Measurement {
+                q: wave(0.0, 0.04),
+                v: wave(1.0, 0.01),
+                lambda: wave(2.0, 1.0).map(|l| l.max(0.0)),
+            };
+            let s = Setpoint {
+                desired: Desired {
+                    q: wave(3.0, 0.04),
+                    v: wave(4.0, 0.005),
+                    a: wave(5.0, 0.001),
+                },
+                lambda_d: Vector6::repeat(0.5),
+            };
+            let truth = Truth {
+                z: wave(6.0, 0.1),
+                friction: wave(7.0, 0.1),
+            };
             let (c1, rate) = critic.evaluate(&x, &m, &truth, &s);
             let (c2, ()) = pd.evaluate(&(), &m, &truth, &s);
             assert!((c1.tau - c2.tau).amax() < 1e-12);

@@ -42,14 +42,24 @@ impl<T: Real> ForceLoop<T> {
 
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> ForceLoop<U> {
-        ForceLoop { kf: recast(&self.kf), gate: self.gate }
+        ForceLoop {
+            kf: recast(&self.kf),
+            gate: self.gate,
+        }
     }
 
-    /// `tau_f = gate * (lambda_d + Kf lambda_e)`, N.
+    /// `tau_f = lambda_d + Kf lambda_e` where the gate is open, 0 where it is shut, N.
     #[inline]
     pub fn torque(&self, lambda: &Vec6<T>, lambda_d: &Vec6<T>) -> Vec6<T> {
         let lambda_e = Self::error(lambda, lambda_d);
-        (lambda_d + self.kf.component_mul(&lambda_e)).component_mul(&self.active(lambda))
+        // Select, not multiply by the gate: a shut gate gives 0 even for an infinite term.
+        (lambda_d + self.kf.component_mul(&lambda_e)).zip_map(&self.active(lambda), |f, on| {
+            if on > T::zero() {
+                f
+            } else {
+                T::zero()
+            }
+        })
     }
 }
 

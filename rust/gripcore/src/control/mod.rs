@@ -47,28 +47,41 @@ pub struct Truth<T: Real = f64> {
 impl<T: Real> Truth<T> {
     /// Nothing known beyond the sensors (zeros).
     pub fn unknown() -> Self {
-        Truth { z: Vec6::zeros(), friction: Vec6::zeros() }
+        Truth {
+            z: Vec6::zeros(),
+            friction: Vec6::zeros(),
+        }
     }
 }
 
 impl Measurement<f64> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Measurement<U> {
-        Measurement { q: recast(&self.q), v: recast(&self.v), lambda: recast(&self.lambda) }
+        Measurement {
+            q: recast(&self.q),
+            v: recast(&self.v),
+            lambda: recast(&self.lambda),
+        }
     }
 }
 
 impl Truth<f64> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Truth<U> {
-        Truth { z: recast(&self.z), friction: recast(&self.friction) }
+        Truth {
+            z: recast(&self.z),
+            friction: recast(&self.friction),
+        }
     }
 }
 
 impl Setpoint<f64> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Setpoint<U> {
-        Setpoint { desired: self.desired.cast(), lambda_d: recast(&self.lambda_d) }
+        Setpoint {
+            desired: self.desired.cast(),
+            lambda_d: recast(&self.lambda_d),
+        }
     }
 }
 
@@ -102,14 +115,34 @@ pub struct Command<T: Real = f64> {
 impl<T: Real> Command<T> {
     /// A command from its parts; the total is their sum.
     #[inline]
-    pub fn from_parts(pd: Vec6<T>, nn: Vec6<T>, robust: Vec6<T>, force: Vec6<T>, f_hat: Vec6<T>) -> Self {
-        Command { tau: pd + nn + robust + force, pd, nn, robust, force, f_hat }
+    pub fn from_parts(
+        pd: Vec6<T>,
+        nn: Vec6<T>,
+        robust: Vec6<T>,
+        force: Vec6<T>,
+        f_hat: Vec6<T>,
+    ) -> Self {
+        Command {
+            tau: pd + nn + robust + force,
+            pd,
+            nn,
+            robust,
+            force,
+            f_hat,
+        }
     }
 
     /// The command in `f64`.
     pub fn to_f64(&self) -> Command<f64> {
         let c = |v: &Vec6<T>| v.map(T::to_f64);
-        Command { tau: c(&self.tau), pd: c(&self.pd), nn: c(&self.nn), robust: c(&self.robust), force: c(&self.force), f_hat: c(&self.f_hat) }
+        Command {
+            tau: c(&self.tau),
+            pd: c(&self.pd),
+            nn: c(&self.nn),
+            robust: c(&self.robust),
+            force: c(&self.force),
+            f_hat: c(&self.f_hat),
+        }
     }
 }
 
@@ -130,14 +163,24 @@ impl<T: Real> Errors<T> {
     pub fn new(m: &Measurement<T>, d: &Desired<T>, lambda_gain: &Vec6<T>) -> Self {
         let e = m.q - d.q;
         let e_dot = m.v - d.v;
-        Errors { e, e_dot, r: e_dot + lambda_gain.component_mul(&e) }
+        Errors {
+            e,
+            e_dot,
+            r: e_dot + lambda_gain.component_mul(&e),
+        }
     }
 }
 
 /// The nonlinear dynamics of the filtered error system (3.13), with the friction sign of
 /// DESIGN.md: `f(h) = -F - M a_d + M Lambda e'`, so that `M r' = f(h) + tau - lambda - tau_d`.
 #[inline]
-pub fn f_of_h<T: Real>(friction: &Vec6<T>, mass: &Vec6<T>, lambda_gain: &Vec6<T>, a_d: &Vec6<T>, e_dot: &Vec6<T>) -> Vec6<T> {
+pub fn f_of_h<T: Real>(
+    friction: &Vec6<T>,
+    mass: &Vec6<T>,
+    lambda_gain: &Vec6<T>,
+    a_d: &Vec6<T>,
+    e_dot: &Vec6<T>,
+) -> Vec6<T> {
     mass.component_mul(&(lambda_gain.component_mul(e_dot) - a_d)) - friction
 }
 
@@ -165,7 +208,10 @@ impl<T: Real> PositionGains<T> {
 
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> PositionGains<U> {
-        PositionGains { kv: recast(&self.kv), lambda_gain: recast(&self.lambda_gain) }
+        PositionGains {
+            kv: recast(&self.kv),
+            lambda_gain: recast(&self.lambda_gain),
+        }
     }
 }
 
@@ -192,7 +238,13 @@ pub trait Controller<T: Real = f64> {
 
     /// Torque and state derivative at one instant. Never fails: every parameter was
     /// validated when the controller was built.
-    fn evaluate(&self, x: &Self::State, m: &Measurement<T>, truth: &Truth<T>, s: &Setpoint<T>) -> (Command<T>, Self::State);
+    fn evaluate(
+        &self,
+        x: &Self::State,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        s: &Setpoint<T>,
+    ) -> (Command<T>, Self::State);
 
     /// Frobenius norm of the NN weights, for controllers that learn (else 0).
     fn weights_norm(&self, _x: &Self::State) -> f64 {

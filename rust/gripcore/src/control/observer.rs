@@ -14,7 +14,9 @@ pub struct LugreObserver<T: Real = f64> {
 impl<T: Real> LugreObserver<T> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> LugreObserver<U> {
-        LugreObserver { nominal: self.nominal.map(|a| a.cast()) }
+        LugreObserver {
+            nominal: self.nominal.map(|a| a.cast()),
+        }
     }
 
     /// `z_hat'` from the measured velocity and the current estimate.
@@ -41,20 +43,36 @@ mod tests {
     /// exactly (z' is linear in z), so `d(T) = d(0) exp(-integral |v|/g dt)`: it converges.
     #[test]
     fn observer_converges_to_the_true_bristle_state() {
-        let p = LugreAxis { sigma0: 0.1, sigma1: 0.2, fv: 2.1e-3, fc: 0.17, fs: 0.02, vs: 0.08 };
-        let obs = LugreObserver { nominal: [p; crate::AXES] };
+        let p = LugreAxis {
+            sigma0: 0.1,
+            sigma1: 0.2,
+            fv: 2.1e-3,
+            fc: 0.17,
+            fs: 0.02,
+            vs: 0.08,
+        };
+        let obs = LugreObserver {
+            nominal: [p; crate::AXES],
+        };
         let v = |t: f64| Vector6::from_fn(|i, _| 0.1 * libm::sin(t + i as f64));
-        let (mut z, mut z_hat, mut decay) = (Vector6::zeros(), Vector6::repeat(0.15), Vector6::zeros());
+        let (mut z, mut z_hat, mut decay) =
+            (Vector6::zeros(), Vector6::repeat(0.15), Vector6::zeros());
         let h = 1e-3;
         for k in 0..100_000 {
             let t = k as f64 * h;
             z = rk4(&z, h, |c, z| obs.rate(&v(t + c), z));
             z_hat = rk4(&z_hat, h, |c, zh| obs.rate(&v(t + c), zh));
-            decay = rk4(&decay, h, |c, _| v(t + c).map(|vi| libm::fabs(vi) / p.g(vi)));
+            decay = rk4(&decay, h, |c, _| {
+                v(t + c).map(|vi| libm::fabs(vi) / p.g(vi))
+            });
         }
         for i in 0..6 {
             let want = 0.15 * libm::exp(-decay[i]);
-            assert!(((z_hat[i] - z[i]) - want).abs() < 1e-9, "axis {i}: {} vs {want}", z_hat[i] - z[i]);
+            assert!(
+                ((z_hat[i] - z[i]) - want).abs() < 1e-9,
+                "axis {i}: {} vs {want}",
+                z_hat[i] - z[i]
+            );
             assert!(want < 0.01 * 0.15, "axis {i}: error only fell to {want}");
         }
     }

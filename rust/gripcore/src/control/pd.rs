@@ -16,14 +16,20 @@ pub struct Pd<T: Real = f64> {
 impl Pd {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
-        Pd { gains: p.controller().gains, force: p.force_loop() }
+        Pd {
+            gains: p.controller().gains,
+            force: p.force_loop(),
+        }
     }
 }
 
 impl<T: Real> Pd<T> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Pd<U> {
-        Pd { gains: self.gains.cast(), force: self.force.cast() }
+        Pd {
+            gains: self.gains.cast(),
+            force: self.force.cast(),
+        }
     }
 }
 
@@ -33,10 +39,22 @@ impl<T: Real> Controller<T> for Pd<T> {
     fn initial_state(&self) {}
 
     #[inline]
-    fn evaluate(&self, _: &(), m: &Measurement<T>, _: &Truth<T>, s: &Setpoint<T>) -> (Command<T>, ()) {
+    fn evaluate(
+        &self,
+        _: &(),
+        m: &Measurement<T>,
+        _: &Truth<T>,
+        s: &Setpoint<T>,
+    ) -> (Command<T>, ()) {
         let err = self.gains.errors(m, s);
         let z = Vec6::zeros();
-        let cmd = Command::from_parts(self.gains.pd(&err.r), z, z, self.force.torque(&m.lambda, &s.lambda_d), z);
+        let cmd = Command::from_parts(
+            self.gains.pd(&err.r),
+            z,
+            z,
+            self.force.torque(&m.lambda, &s.lambda_d),
+            z,
+        );
         (cmd, ())
     }
 }

@@ -23,14 +23,24 @@ impl Pid {
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
-        Pid { gains: c.gains, ki: c.ki, kfi: c.kfi, force: p.force_loop() }
+        Pid {
+            gains: c.gains,
+            ki: c.ki,
+            kfi: c.kfi,
+            force: p.force_loop(),
+        }
     }
 }
 
 impl<T: Real> Pid<T> {
     /// In another scalar.
     pub fn cast<U: Real>(&self) -> Pid<U> {
-        Pid { gains: self.gains.cast(), ki: recast(&self.ki), kfi: recast(&self.kfi), force: self.force.cast() }
+        Pid {
+            gains: self.gains.cast(),
+            ki: recast(&self.ki),
+            kfi: recast(&self.kfi),
+            force: self.force.cast(),
+        }
     }
 }
 
@@ -42,14 +52,24 @@ impl<T: Real> Controller<T> for Pid<T> {
     }
 
     #[inline]
-    fn evaluate(&self, x: &Self::State, m: &Measurement<T>, _: &Truth<T>, s: &Setpoint<T>) -> (Command<T>, Self::State) {
+    fn evaluate(
+        &self,
+        x: &Self::State,
+        m: &Measurement<T>,
+        _: &Truth<T>,
+        s: &Setpoint<T>,
+    ) -> (Command<T>, Self::State) {
         let (int_r, int_le) = x;
         let err = self.gains.errors(m, s);
         let pd = self.gains.pd(&err.r) - self.ki.component_mul(int_r);
         let gate = self.force.active(&m.lambda);
         let lambda_e = ForceLoop::error(&m.lambda, &s.lambda_d);
-        let force = self.force.torque(&m.lambda, &s.lambda_d) + self.kfi.component_mul(int_le).component_mul(&gate);
+        let force = self.force.torque(&m.lambda, &s.lambda_d)
+            + self.kfi.component_mul(int_le).component_mul(&gate);
         let z = Vec6::zeros();
-        (Command::from_parts(pd, z, z, force, z), (err.r, lambda_e.component_mul(&gate)))
+        (
+            Command::from_parts(pd, z, z, force, z),
+            (err.r, lambda_e.component_mul(&gate)),
+        )
     }
 }

@@ -23,7 +23,12 @@ impl<C: Controller<T>, T: Real> SampledController<C, T> {
     /// A controller at its initial state, updated every `period` seconds.
     pub fn new(controller: C, period: f64) -> Self {
         let state = controller.initial_state();
-        SampledController { controller, state, period, scalar: PhantomData }
+        SampledController {
+            controller,
+            state,
+            period,
+            scalar: PhantomData,
+        }
     }
 
     /// One tick: the command to hold for the next period. Never fails, never allocates.

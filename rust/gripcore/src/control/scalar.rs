@@ -17,7 +17,10 @@ pub struct InScalar<C, T> {
 impl<C: Controller<T>, T: Real> InScalar<C, T> {
     /// Wrap a controller computing in `T`.
     pub fn new(inner: C) -> Self {
-        InScalar { inner, scalar: PhantomData }
+        InScalar {
+            inner,
+            scalar: PhantomData,
+        }
     }
 }
 
@@ -29,7 +32,13 @@ impl<C: Controller<T>, T: Real> Controller<f64> for InScalar<C, T> {
     }
 
     #[inline]
-    fn evaluate(&self, x: &C::State, m: &Measurement, truth: &Truth, s: &Setpoint) -> (Command, C::State) {
+    fn evaluate(
+        &self,
+        x: &C::State,
+        m: &Measurement,
+        truth: &Truth,
+        s: &Setpoint,
+    ) -> (Command, C::State) {
         let (cmd, rate) = self.inner.evaluate(x, &m.cast(), &truth.cast(), &s.cast());
         (cmd.to_f64(), rate)
     }
