@@ -15,7 +15,7 @@
 mod stats;
 
 use gripcore::closed_loop::Mode;
-use gripcore::control::critic::{Critic, ZSource};
+use gripcore::control::critic::Critic;
 use gripcore::control::sampled::SampledController;
 use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
 use gripcore::integrate::rk4;
@@ -62,7 +62,6 @@ impl Hardware {
 fn run(rate_hz: f64, seconds: f64) {
     let mut cfg = Config::default();
     cfg.controller.kind = ControllerKind::Critic;
-    cfg.controller.z_source = ZSource::Observer; // no sensor measures z
     cfg.sim.mode = Mode::Sampled;
     cfg.sim.control_rate = rate_hz;
     let params = match Params::new(cfg) {
@@ -74,7 +73,7 @@ fn run(rate_hz: f64, seconds: f64) {
     };
     let period = 1.0 / rate_hz;
     let budget = Duration::from_secs_f64(period);
-    let mut controller = SampledController::new(Critic::new(&params), period);
+    let mut controller = SampledController::new(Critic::embedded(&params), period); // z from the observer
     let mut hw = Hardware {
         params,
         state: PlantState::at_rest(params.reference().start),

@@ -10,6 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.image  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -308,12 +309,18 @@ def test_to_pandas_long(res_small):
 # ------------------------------------------------------------------ plots
 
 
-@pytest.mark.parametrize("kind", ["paths", "errors", "forces", "torques", "learning"])
-def test_plot_kinds_return_figures(res_small, kind):
+@pytest.mark.parametrize("kind", ["paths", "errors", "forces", "force_errors", "torques", "learning"])
+def test_plot_kinds_return_figures(res_small, kind, tmp_path):
     fig = res_small.plot(kind)
     try:
         assert isinstance(fig, Figure)
         assert fig.axes
+        # Rendered with Agg to a PNG that decodes to a real, non-blank image.
+        png = tmp_path / f"{kind}.png"
+        fig.savefig(png, dpi=60)
+        img = matplotlib.image.imread(png)
+        assert img.ndim == 3 and img.shape[0] > 100 and img.shape[1] > 100
+        assert img[..., :3].std() > 0.05, "the image is blank"
     finally:
         plt.close(fig)
     fig = getattr(res_small, f"plot_{kind}")()

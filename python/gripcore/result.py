@@ -264,6 +264,10 @@ class Result:
         """Contact forces; see :func:`gripcore.plot.plot_forces`."""
         return self.plot("forces", ax=ax, **kwargs)
 
+    def plot_force_errors(self, ax: Any = None, **kwargs: Any) -> Figure:
+        """Force errors; see :func:`gripcore.plot.plot_force_errors`."""
+        return self.plot("force_errors", ax=ax, **kwargs)
+
     def plot_torques(self, ax: Any = None, **kwargs: Any) -> Figure:
         """Control terms; see :func:`gripcore.plot.plot_torques`."""
         return self.plot("torques", ax=ax, **kwargs)

@@ -35,9 +35,9 @@
 //! `std` feature only adds the heap-backed [`log::Log`]. Validate the parameters once with
 //! [`params::Params::new`]; build the controller once; then every tick read the sensors
 //! and call [`control::sampled::SampledController::update`], which returns the torque to
-//! hold until the next tick and its parts. No sensor measures the LuGre state `z`, so the
-//! critic takes it from its observer (`z_source = Observer`) and the loop passes
-//! [`control::Truth::unknown`]. The controllers compute in `f64` or, after `.cast::<f32>()`,
+//! hold until the next tick and its parts. No sensor measures the LuGre state `z`, so an
+//! embedded critic ([`control::critic::Critic::embedded`]) takes it from its observer,
+//! and the loop passes [`control::Truth::unknown`]. The controllers compute in `f64` or, after `.cast::<f32>()`,
 //! in `f32`.
 //!
 //! ```
@@ -49,11 +49,12 @@
 //!
 //! let mut cfg = Config::default();
 //! cfg.controller.kind = ControllerKind::Critic;
-//! cfg.controller.z_source = ZSource::Observer;
 //! let params = Params::new(cfg).expect("validated once, before the loop");
 //!
 //! // Built once; 1520 bytes on the stack in f32, 3024 in f64. Then it cannot fail.
-//! let mut controller = SampledController::new(Critic::new(&params).cast::<f32>(), 1e-3);
+//! let critic = Critic::embedded(&params); // z from its LuGre observer
+//! assert_eq!(critic.params.z_source, ZSource::Observer);
+//! let mut controller = SampledController::new(critic.cast::<f32>(), 1e-3);
 //!
 //! for tick in 0..1000 {
 //!     let t = tick as f64 * 1e-3;

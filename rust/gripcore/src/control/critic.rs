@@ -173,6 +173,14 @@ pub struct Critic<T: Real = f64> {
 }
 
 impl Critic {
+    /// For firmware: as [`Critic::new`], but `z` always from the LuGre observer, whatever
+    /// `controller.z_source` says, since no sensor measures it (erratum E8).
+    pub fn embedded(p: &Params) -> Self {
+        let mut c = Critic::new(p);
+        c.params.z_source = ZSource::Observer;
+        c
+    }
+
     /// From validated parameters.
     pub fn new(p: &Params) -> Self {
         let c = p.controller();
