@@ -73,7 +73,7 @@ impl LugreAxis {
     pub fn eval(&self, v: f64, z: f64, sign: FrictionSign) -> (f64, f64) {
         // |v| / g(v) with one division: g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0.
         let x = v / self.vs;
-        let rate = libm::fabs(v) * self.sigma0 / (self.fc + (self.fs - self.fc) * (-x * x).exp());
+        let rate = libm::fabs(v) * self.sigma0 / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x));
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
