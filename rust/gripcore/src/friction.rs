@@ -60,6 +60,16 @@ impl<T: Real> LugreAxis<T> {
 }
 
 impl LugreAxis {
+    /// The paper's values (Section IV), the same on every axis.
+    pub const PAPER: LugreAxis = LugreAxis {
+        sigma0: 0.1,
+        sigma1: 0.2,
+        fv: 2.1e-3,
+        fc: 0.17,
+        fs: 0.02,
+        vs: 0.08,
+    };
+
     /// The Stribeck curve, the steady-state friction at constant velocity:
     /// `(fc + (fs - fc) exp(-(v/vs)^2)) sgn(v) + fv v`, N.
     pub fn stribeck(&self, v: f64) -> f64 {
@@ -73,7 +83,8 @@ impl LugreAxis {
     pub fn eval(&self, v: f64, z: f64, sign: FrictionSign) -> (f64, f64) {
         // |v| / g(v) with one division: g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0.
         let x = v / self.vs;
-        let rate = libm::fabs(v) * self.sigma0 / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x));
+        let rate = libm::fabs(v) * self.sigma0
+            / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x));
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
@@ -141,14 +152,7 @@ mod tests {
     use crate::integrate::rk4;
 
     fn paper() -> LugreAxis {
-        LugreAxis {
-            sigma0: 0.1,
-            sigma1: 0.2,
-            fv: 2.1e-3,
-            fc: 0.17,
-            fs: 0.02,
-            vs: 0.08,
-        }
+        LugreAxis::PAPER
     }
 
     /// At constant velocity, z settles to g(v) sgn(v) and F to the Stribeck curve.

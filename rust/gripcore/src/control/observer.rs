@@ -43,14 +43,7 @@ mod tests {
     /// exactly (z' is linear in z), so `d(T) = d(0) exp(-integral |v|/g dt)`: it converges.
     #[test]
     fn observer_converges_to_the_true_bristle_state() {
-        let p = LugreAxis {
-            sigma0: 0.1,
-            sigma1: 0.2,
-            fv: 2.1e-3,
-            fc: 0.17,
-            fs: 0.02,
-            vs: 0.08,
-        };
+        let p = LugreAxis::PAPER;
         let obs = LugreObserver {
             nominal: [p; crate::AXES],
         };
