@@ -60,7 +60,7 @@ import gripcore  # noqa: E402
 from numpy_model import PLANT, Model, N  # noqa: E402
 
 LOG_DT = 0.01  # the log grid every tool is compared on, s
-DT_LADDER = (1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5)
+DT_LADDER = (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5)
 RTOL_LADDER = tuple(10.0 ** -k for k in range(3, 13))
 ATOL_SCALE = 1e-2  # atol = ATOL_SCALE * rtol (m-sized states: rtol relative to 1 cm)
 REF_DT = 1e-5
@@ -246,9 +246,12 @@ def bench_controller(kind: str, t_end: float, tol: float, repeats: int, slow: in
     g_wall, g_res = timed(grip_run(cfg, dt0), repeats)
     np_run = lambda dt: (lambda: model.run_rk4(t_end, dt, int(round(LOG_DT / dt))))  # noqa: E731
     n_wall, n_res = timed(np_run(dt0), slow)
-    check = deviation(n_res["q"], g_res.q)
-    print(f"{kind}: NumPy RK4 vs gripcore at dt = 1e-3, max |q_numpy - q_gripcore| = {check:.2e} m "
-          f"over {len(g_res.t)} samples x 6 axes")
+    # The NumPy model is plain RK4: check it against gripcore's plain RK4 (switches not
+    # located); gripcore's default locates the contacts and the path's end in a step.
+    plain = grip_run(cfg, dt0, **{"sim.switches": "ignore"})()
+    check = deviation(n_res["q"], plain.q)
+    print(f"{kind}: NumPy RK4 vs gripcore plain RK4 at dt = 1e-3, max |q_numpy - q_gripcore| = "
+          f"{check:.2e} m over {len(plain.t)} samples x 6 axes")
     if check > 1e-9:
         print("  WARNING: the NumPy model does not match gripcore (> 1e-9 m)")
 

@@ -164,11 +164,12 @@ def test_sampled_decimation_and_rate():
 
 
 def _diverging():
-    # The as-printed mass (6.1e-5 kg) with dt = 1e-3: RK4 is far outside its stability
-    # region (Kv dt / M ~ 330). By experiment: |q| passes the 1e3 m bound at the second
-    # step, t = 2e-3 s, first on axis 0 (x1).
+    # The as-printed mass (6.1e-5 kg) with dt = 1e-3: plain RK4 is far outside its
+    # stability region (Kv dt / M ~ 330). By experiment: |q| passes the 1e3 m bound at the
+    # second step, t = 2e-3 s, first on axis 0 (x1).
     return gripcore.presets.paper_case2("pd").replace_many(
-        {"gripper.mass_formula": "as-printed", "sim.t_end": 0.05, "sim.log_every": 1}
+        {"gripper.mass_formula": "as-printed", "sim.t_end": 0.05, "sim.log_every": 1,
+         "sim.switches": "ignore"}
     )
 
 

@@ -27,15 +27,21 @@ POINTS = [0.05 * abs(f(math.radians(d))) for d in (45.0, 165.0, 285.0) for f in 
 COMPARED = ("t", "q", "v", "z", "force", "tau", "q_des", "v_des", "force_des", "f_true")
 
 
+# The NumPy model is plain fixed-step RK4, each stage on the side its state is on:
+# compare with gripcore's "ignore" (the located switches are tested by convergence order
+# in test_switches.py).
+PLAIN_RK4 = {"sim.switches": "ignore"}
+
+
 def _run_core(changes: dict) -> gripcore.Result:
-    cfg = gripcore.presets.paper_case2(controller="pd").replace_many(changes)
+    cfg = gripcore.presets.paper_case2(controller="pd").replace_many({**PLAIN_RK4, **changes})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", gripcore.GripcoreWarning)
         return gripcore.simulate(cfg)
 
 
 def _run_core_kind(controller: str, changes: dict) -> gripcore.Result:
-    cfg = gripcore.presets.paper_case2(controller=controller).replace_many(changes)
+    cfg = gripcore.presets.paper_case2(controller=controller).replace_many({**PLAIN_RK4, **changes})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", gripcore.GripcoreWarning)
         return gripcore.simulate(cfg)

@@ -348,7 +348,7 @@ def test_cli_sweep_prints_a_line_per_grid_point_and_writes_csv(capsys, tmp_path,
     df = div_sweep.metrics
     col = header.index("rms_tracking_error")
     assert float(body[0].split()[col]) == pytest.approx(df["rms_tracking_error"][0], rel=1e-3)
-    assert "at 0.002 s, x1" in body[1] and body[0].split()[2] == "no"
+    assert f"at {df['diverged_t'][1]:g} s, x1" in body[1] and body[0].split()[2] == "no"
     assert "2 of 4 runs diverged" in captured.err
     assert f"wrote {csv}" in captured.out
     back = pd.read_csv(csv, **_CSV_EXACT)

@@ -418,7 +418,10 @@ class NoiseConfig(_Section):
 class SimConfig(_Section):
     """``[sim]``: run length ``t_end`` (s), RK4 step ``dt`` (s), ``mode``
     ``"continuous"`` | ``"sampled"``, ``control_rate`` (Hz) and plant ``substeps`` per
-    control period (sampled), ``log_every`` steps, random ``seed``."""
+    control period (sampled), ``log_every`` steps, random ``seed``, and ``switches``
+    (continuous mode): ``"locate"`` freezes the contact and path sides over a step and
+    meets each crossing, so RK4 keeps its order across contacts and the path's end;
+    ``"ignore"`` is plain fixed-step RK4, first order at a switch."""
 
     _name: ClassVar[str] = "sim"
     t_end: float = _f(_FLOAT, 12.0)
@@ -428,6 +431,7 @@ class SimConfig(_Section):
     substeps: int = _f(_INT, 10)
     log_every: int = _f(_INT, 10)
     seed: int = _f(_INT, 0)
+    switches: str = _f(_STR, "locate")
 
 
 _SECTIONS: dict[str, type[_Section]] = {

@@ -1,7 +1,7 @@
 //! Python dict -> core `Config`: types and enum words are checked here (naming the field);
 //! value rules are the core's (`Params::new`). A missing field keeps the core's default.
 
-use gripcore::closed_loop::Mode;
+use gripcore::closed_loop::{Mode, Switches};
 use gripcore::control::critic::{Basis, DesignMatrix, ZSource};
 use gripcore::control::{ControllerKind, ForceGate};
 use gripcore::disturbance::DisturbanceKind;
@@ -342,5 +342,10 @@ pub fn config_from_dict(cfg: &Bound<'_, PyAny>) -> PyResult<Config> {
     s.uint("substeps", &mut c.sim.substeps)?;
     s.uint("log_every", &mut c.sim.log_every)?;
     s.uint("seed", &mut c.sim.seed)?;
+    s.word(
+        "switches",
+        &[("locate", Switches::Locate), ("ignore", Switches::Ignore)],
+        &mut c.sim.switches,
+    )?;
     Ok(c)
 }

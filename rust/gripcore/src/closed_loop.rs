@@ -27,6 +27,38 @@ pub enum Mode {
     Sampled,
 }
 
+/// What a continuous-mode step does where the right-hand side jumps inside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Switches {
+    /// Locate each switch and meet it: which axes touch the object (the force gate and
+    /// the contact law) and whether the path is still moving are frozen over a step;
+    /// where the step ends on the other side, the crossing is located by regula falsi on
+    /// the frozen (smooth) dynamics, the step is taken to it, and the rest with the new
+    /// side. RK4 keeps its order across contacts and the end of the path. The default.
+    Locate,
+    /// Plain fixed-step RK4 straight across, each stage on the side its state is on
+    /// (first order at a switch).
+    Ignore,
+}
+
+/// The discrete side of each switch, frozen over a step when switches are located.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Modes {
+    /// Which axes touch the object.
+    pub touching: [bool; crate::AXES],
+    /// Whether the reference is still travelling.
+    pub moving: bool,
+}
+
+/// Most switches met inside one step (a contact on each axis and the path end, twice).
+const MAX_SWITCHES_PER_STEP: usize = 14;
+
+/// Regula falsi (Illinois) iterations that locate a contact inside a step.
+const LOCATE_ITERATIONS: usize = 60;
+
+/// A contact is located to this fraction of the step.
+const LOCATE_TOLERANCE: f64 = 1e-12;
+
 /// A position beyond this (m) is physically absurd for a gripper: the run has diverged.
 pub const POSITION_BOUND: f64 = 1e3;
 
@@ -69,6 +101,39 @@ struct Sensed {
     setpoint: Setpoint,
 }
 
+/// The joined state of plant and controller (continuous mode).
+type Joined<C> = (PlantState, <C as Controller>::State);
+
+/// A root of `g` in `[a, b]`, where `g(a)` and `g(b)` lie on the two sides of 0 (`> 0` or
+/// not), by regula falsi (Illinois) to a bracket of `tol`.
+fn locate(
+    mut g: impl FnMut(f64) -> f64,
+    (mut a, mut ga): (f64, f64),
+    (mut b, mut gb): (f64, f64),
+    tol: f64,
+) -> f64 {
+    let (mut a_stale, mut b_stale) = (0, 0);
+    for _ in 0..LOCATE_ITERATIONS {
+        if b - a <= tol {
+            break;
+        }
+        // Illinois: halve the weight of an end that has stayed put twice.
+        let wa = if a_stale >= 2 { 0.5 * ga } else { ga };
+        let wb = if b_stale >= 2 { 0.5 * gb } else { gb };
+        let mut c = b - wb * (b - a) / (wb - wa);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = g(c);
+        if (gc > 0.0) == (ga > 0.0) {
+            (a, ga, a_stale, b_stale) = (c, gc, 0, b_stale + 1);
+        } else {
+            (b, gb, b_stale, a_stale) = (c, gc, 0, a_stale + 1);
+        }
+    }
+    0.5 * (a + b)
+}
+
 /// A closed-loop simulation. Parameters (plant, reference, timing) apart from state
 /// (plant state, controller state, step count).
 #[derive(Debug, Clone)]
@@ -84,6 +149,8 @@ pub struct ClosedLoop<C: Controller> {
     pub controller: SampledController<C>,
     /// The plant state.
     pub plant_state: PlantState,
+    /// The sides of the switches, frozen over a step (continuous mode, `Locate`).
+    pub modes: Modes,
     /// Steps (or control periods) taken.
     pub step: u64,
 }
@@ -103,7 +170,20 @@ impl<C: Controller> ClosedLoop<C> {
             env: Environment::new(*p.disturbance(), *p.noise(), p.sim().seed),
             controller: SampledController::new(controller, p.sim().period),
             plant_state: PlantState::at_rest(reference.start),
+            modes: Modes {
+                touching: p.plant().contact.touching(&reference.start),
+                moving: reference.duration > 0.0,
+            },
             step: 0,
+        }
+    }
+
+    /// The sides of the switches at a state: what a stage sees when they are not frozen.
+    #[inline]
+    fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
+        Modes {
+            touching: self.plant.contact.touching(q),
+            moving: t < self.reference.duration,
         }
     }
 
@@ -114,42 +194,114 @@ impl<C: Controller> ClosedLoop<C> {
     }
 
     #[inline(always)]
-    fn sense(&self, t: f64, x: &PlantState, draw: &Draw) -> Sensed {
-        let plant = self.plant.eval(x);
+    fn sense(&self, t: f64, x: &PlantState, draw: &Draw, modes: &Modes) -> Sensed {
+        let mut plant = self.plant.eval(x);
+        let (lambda, sensed) = self.plant.contact.force_on_side(&x.q, &modes.touching);
+        plant.lambda = lambda;
         let measurement = Measurement {
             q: x.q + draw.position,
             v: x.v + draw.velocity,
-            lambda: plant.lambda + draw.force,
+            lambda: sensed + draw.force,
         };
         let truth = Truth {
             z: x.z,
             friction: plant.friction,
         };
+        let setpoint = Setpoint {
+            desired: self.reference.at_phase(t, modes.moving),
+            lambda_d: self.lambda_d,
+        };
         Sensed {
             plant,
             measurement,
             truth,
-            setpoint: Setpoint {
-                desired: self.reference.at(t),
-                lambda_d: self.lambda_d,
-            },
+            setpoint,
         }
     }
 
-    /// Joined right-hand side (continuous mode).
+    /// Joined right-hand side (continuous mode), on the frozen sides if given.
     #[inline(always)]
-    fn joined_rate(
-        &self,
-        t: f64,
-        x: &(PlantState, C::State),
-        draw: &Draw,
-    ) -> (PlantState, C::State) {
-        let s = self.sense(t, &x.0, draw);
+    fn joined_rate(&self, t: f64, x: &Joined<C>, draw: &Draw, frozen: Option<&Modes>) -> Joined<C> {
+        let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &x.0.q));
+        let s = self.sense(t, &x.0, draw, &modes);
         let (cmd, xc_dot) =
             self.controller
                 .controller
                 .evaluate(&x.1, &s.measurement, &s.truth, &s.setpoint);
         (self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw), xc_dot)
+    }
+
+    /// One RK4 step of the joined state on frozen sides.
+    #[inline]
+    fn frozen_step(&self, t: f64, h: f64, x: &Joined<C>, draw: &Draw, modes: &Modes) -> Joined<C> {
+        crate::integrate::rk4(x, h, |c, y| self.joined_rate(t + c, y, draw, Some(modes)))
+    }
+
+    /// Meet the switches inside the step `x -> full` of length `h` from `t` (taken on the
+    /// sides `modes`): while the step ends on another side of a switch, locate the first
+    /// crossing, step to it, flip that side and take the rest of the step.
+    fn meet_switches(
+        &self,
+        mut t: f64,
+        mut h: f64,
+        mut x: Joined<C>,
+        mut full: Joined<C>,
+        draw: &Draw,
+        mut modes: Modes,
+    ) -> (Joined<C>, Modes) {
+        let contact = self.plant.contact;
+        for _ in 0..MAX_SWITCHES_PER_STEP {
+            let end = contact.touching(&full.0.q);
+            let path_ends = modes.moving && self.reference.duration < t + h;
+            if end == modes.touching && !path_ends {
+                break;
+            }
+            // The first crossing: the path's end is known; a contact is located.
+            let path_at = if path_ends {
+                (self.reference.duration - t).max(0.0)
+            } else {
+                f64::INFINITY
+            };
+            let mut at = [f64::INFINITY; crate::AXES];
+            for (i, tau) in at.iter_mut().enumerate() {
+                if end.get(i) == modes.touching.get(i) {
+                    continue;
+                }
+                let (Some(&qs), Some(&q0), Some(&q1)) =
+                    (contact.points.get(i), x.0.q.get(i), full.0.q.get(i))
+                else {
+                    continue;
+                };
+                let g = |tau: f64| {
+                    self.frozen_step(t, tau, &x, draw, &modes)
+                        .0
+                        .q
+                        .get(i)
+                        .map_or(0.0, |q| q - qs)
+                };
+                // Already across at the start (the last step ended on the switch): now.
+                *tau = if (q0 > qs) == (q1 > qs) {
+                    0.0
+                } else {
+                    locate(g, (0.0, q0 - qs), (h, q1 - qs), LOCATE_TOLERANCE * h)
+                };
+            }
+            let first = at.iter().copied().fold(path_at, f64::min).min(h);
+            if first > 0.0 {
+                x = self.frozen_step(t, first, &x, draw, &modes);
+            }
+            (t, h) = (t + first, h - first);
+            // Flip every side that switches here.
+            let here = first + 2.0 * LOCATE_TOLERANCE * (h + first);
+            modes.moving = modes.moving && path_at > here;
+            for ((side, &tau), &is) in modes.touching.iter_mut().zip(at.iter()).zip(end.iter()) {
+                if tau <= here {
+                    *side = is;
+                }
+            }
+            full = self.frozen_step(t, h, &x, draw, &modes);
+        }
+        (full, modes)
     }
 
     #[inline(always)]
@@ -179,8 +331,14 @@ impl<C: Controller> ClosedLoop<C> {
     /// its start, with the sensed instant, so the caller can log and measure it.
     fn advance(&mut self, t: f64, draw: &Draw) -> (Command, Sensed) {
         let x = self.plant_state;
-        let s = self.sense(t, &x, draw);
         let h = self.sim.period;
+        let locate = self.sim.switches == Switches::Locate && !self.sim.mode_is_sampled();
+        let modes = if locate {
+            self.modes
+        } else {
+            self.modes_of(t, &x.q)
+        };
+        let s = self.sense(t, &x, draw, &modes);
         let cmd = match self.sim.mode_is_sampled() {
             false => {
                 let xc = self.controller.state;
@@ -189,8 +347,17 @@ impl<C: Controller> ClosedLoop<C> {
                         .controller
                         .evaluate(&xc, &s.measurement, &s.truth, &s.setpoint);
                 let k1 = (self.plant_rate(t, &x, &s.plant, &cmd.tau, draw), xc_dot);
-                let next = rk4_with_k1(&(x, xc), h, k1, |c, y| self.joined_rate(t + c, y, draw));
+                let frozen = locate.then_some(&modes);
+                let next = rk4_with_k1(&(x, xc), h, k1, |c, y| {
+                    self.joined_rate(t + c, y, draw, frozen)
+                });
+                let (next, modes) = if locate {
+                    self.meet_switches(t, h, (x, xc), next, draw, modes)
+                } else {
+                    (next, modes)
+                };
                 (self.plant_state, self.controller.state) = next;
+                self.modes = modes;
                 cmd
             }
             true => {
@@ -216,7 +383,13 @@ impl<C: Controller> ClosedLoop<C> {
 
     /// The command the controller would give now, without stepping (for the last sample).
     fn peek(&self, t: f64, draw: &Draw) -> (Command, Sensed) {
-        let s = self.sense(t, &self.plant_state, draw);
+        let locate = self.sim.switches == Switches::Locate && !self.sim.mode_is_sampled();
+        let modes = if locate {
+            self.modes
+        } else {
+            self.modes_of(t, &self.plant_state.q)
+        };
+        let s = self.sense(t, &self.plant_state, draw, &modes);
         let (cmd, _) = self.controller.controller.evaluate(
             &self.controller.state,
             &s.measurement,

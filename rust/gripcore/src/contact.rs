@@ -24,6 +24,40 @@ impl Contact {
         lambda
     }
 
+    /// Which axes are in contact at `q`: `q > qs` where `ks > 0`.
+    #[inline]
+    pub fn touching(&self, q: &Vector6) -> [bool; crate::AXES] {
+        let mut on = [false; crate::AXES];
+        for (o, (&qi, (&ks, &qs))) in on
+            .iter_mut()
+            .zip(q.iter().zip(self.ks.iter().zip(self.points.iter())))
+        {
+            *o = ks > 0.0 && qi > qs;
+        }
+        on
+    }
+
+    /// The contact force of each axis on its side of the contact, `ks (q - qs)` where
+    /// `touching` (continued smoothly a little past `qs`, as an integrator step that
+    /// meets the contact needs), else 0; and what the force sensor reads, the same but at
+    /// least the smallest positive number where touching (so the force gate sees contact).
+    #[inline]
+    pub fn force_on_side(&self, q: &Vector6, touching: &[bool; crate::AXES]) -> (Vector6, Vector6) {
+        let (mut lambda, mut sensed) = (Vector6::zeros(), Vector6::zeros());
+        let inputs = touching
+            .iter()
+            .zip(q.iter().zip(self.ks.iter().zip(self.points.iter())));
+        for ((l, s), (&on, (&qi, (&ks, &qs)))) in
+            lambda.iter_mut().zip(sensed.iter_mut()).zip(inputs)
+        {
+            if on {
+                *l = ks * (qi - qs);
+                *s = l.max(f64::MIN_POSITIVE);
+            }
+        }
+        (lambda, sensed)
+    }
+
     /// Penetration `max(q - qs, 0)` per axis, m.
     #[inline]
     pub fn penetration(&self, q: &Vector6) -> Vector6 {

@@ -4,7 +4,7 @@
 //! paper's values as defaults. [`Params::new`] checks every rule once and builds the
 //! plant, reference, force loop and controller parameters; after that no step can fail.
 
-use crate::closed_loop::Mode;
+use crate::closed_loop::{Mode, Switches};
 use crate::contact::Contact;
 use crate::control::critic::{default_design_matrix, Basis, CriticParams, DesignMatrix, ZSource};
 use crate::control::observer::LugreObserver;
@@ -177,6 +177,8 @@ pub struct SimConfig {
     pub log_every: u32,
     /// Seed of the noise generator.
     pub seed: u64,
+    /// Continuous mode: locate and meet the switches inside a step, or not.
+    pub switches: Switches,
 }
 
 /// A whole configuration, section by section, as in the TOML layout.
@@ -300,6 +302,7 @@ impl Default for Config {
                 substeps: 10,
                 log_every: 10,
                 seed: 0,
+                switches: Switches::Locate,
             },
         }
     }
@@ -335,6 +338,8 @@ pub struct SimParams {
     pub log_every: u32,
     /// Seed.
     pub seed: u64,
+    /// Switch handling (continuous mode).
+    pub switches: Switches,
 }
 
 impl SimParams {
@@ -636,6 +641,7 @@ impl Params {
                 substeps,
                 log_every: s.log_every,
                 seed: s.seed,
+                switches: s.switches,
             },
             config,
         })

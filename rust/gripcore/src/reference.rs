@@ -51,9 +51,17 @@ impl Reference {
     /// The reference at time `t`.
     #[inline]
     pub fn at(&self, t: f64) -> Desired {
+        self.at_phase(t, t < self.duration)
+    }
+
+    /// The reference at `t` on one side of the end of the path: `moving` continues the
+    /// travel's formula past `duration` (the smooth continuation an integrator step that
+    /// meets the end needs); otherwise it holds `end`.
+    #[inline]
+    pub fn at_phase(&self, t: f64, moving: bool) -> Desired {
         let span = self.end - self.start;
         let t_total = self.duration;
-        if t >= t_total {
+        if !moving {
             return Desired {
                 q: self.end,
                 v: Vector6::zeros(),

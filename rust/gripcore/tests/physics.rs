@@ -164,3 +164,56 @@ fn log_layout_and_torque_breakdown() {
         assert!((sum - row(&log.tau, k)).amax() < 1e-12);
     }
 }
+
+/// Largest deviation of q from `reference` at the reference's logged times, for a run at
+/// step `dt` logging every 1 ms.
+fn deviation_at_1ms(cfg: Config, dt: f64, reference: &Log) -> f64 {
+    let mut c = cfg;
+    c.sim.dt = dt;
+    c.sim.log_every = (1e-3 / dt).round() as u32;
+    let p = Params::new(c).unwrap();
+    let log = run(&p, Pd::new(&p));
+    assert_eq!(log.len(), reference.len());
+    log.q
+        .iter()
+        .zip(&reference.q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Across contact (the force gate's 32.5 N step, the kink of lambda) and the end of the
+/// path, located switches keep RK4 fourth order: halving the step divides the error by
+/// about 16. Plain RK4 across the switches is first order.
+#[test]
+fn located_switches_keep_rk4_fourth_order_across_contact() {
+    use gripcore::closed_loop::Switches;
+    let mut cfg = Config::default();
+    cfg.controller.kind = ControllerKind::Pd;
+    cfg.sim.t_end = 12.0; // contact at about 9.84 s, path end at 10 s, 2 s in contact
+    let mut fine = cfg;
+    fine.sim.dt = 1e-5;
+    fine.sim.log_every = 100;
+    let p = Params::new(fine).unwrap();
+    let reference = run(&p, Pd::new(&p));
+    let errs: Vec<f64> = [1e-3, 5e-4, 2.5e-4]
+        .iter()
+        .map(|&dt| deviation_at_1ms(cfg, dt, &reference))
+        .collect();
+    for w in errs.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(
+            (12.0..20.0).contains(&ratio),
+            "error ratio {ratio}, not ~16: {errs:?}"
+        );
+    }
+    assert!(errs[0] < 1e-9, "dt = 1 ms: {errs:?}");
+    cfg.sim.switches = Switches::Ignore;
+    let plain: Vec<f64> = [1e-3, 5e-4, 2.5e-4]
+        .iter()
+        .map(|&dt| deviation_at_1ms(cfg, dt, &reference))
+        .collect();
+    assert!(
+        plain[0] > 1e3 * errs[0],
+        "plain {plain:?} vs located {errs:?}"
+    );
+}
