@@ -178,6 +178,20 @@ impl<C: Controller> ClosedLoop<C> {
         }
     }
 
+    /// The sides a step from `t` starts on: the carried ones when switches are located
+    /// (a path that ended exactly at `t` has stopped), else those of the state.
+    #[inline]
+    fn modes_now(&self, locate: bool, t: f64, q: &Vector6) -> Modes {
+        if locate {
+            Modes {
+                moving: self.modes.moving && t < self.reference.duration,
+                ..self.modes
+            }
+        } else {
+            self.modes_of(t, q)
+        }
+    }
+
     /// The sides of the switches at a state: what a stage sees when they are not frozen.
     #[inline]
     fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
@@ -333,11 +347,7 @@ impl<C: Controller> ClosedLoop<C> {
         let x = self.plant_state;
         let h = self.sim.period;
         let locate = self.sim.switches == Switches::Locate && !self.sim.mode_is_sampled();
-        let modes = if locate {
-            self.modes
-        } else {
-            self.modes_of(t, &x.q)
-        };
+        let modes = self.modes_now(locate, t, &x.q);
         let s = self.sense(t, &x, draw, &modes);
         let cmd = match self.sim.mode_is_sampled() {
             false => {
@@ -384,11 +394,7 @@ impl<C: Controller> ClosedLoop<C> {
     /// The command the controller would give now, without stepping (for the last sample).
     fn peek(&self, t: f64, draw: &Draw) -> (Command, Sensed) {
         let locate = self.sim.switches == Switches::Locate && !self.sim.mode_is_sampled();
-        let modes = if locate {
-            self.modes
-        } else {
-            self.modes_of(t, &self.plant_state.q)
-        };
+        let modes = self.modes_now(locate, t, &self.plant_state.q);
         let s = self.sense(t, &self.plant_state, draw, &modes);
         let (cmd, _) = self.controller.controller.evaluate(
             &self.controller.state,
