@@ -1,7 +1,9 @@
 //! The closed loop: plant, controller, reference and environment, stepped at a fixed rate.
 //!
 //! - `continuous`: one RK4 step of the joined state `[plant; controller]`, the torque
-//!   re-evaluated at every stage.
+//!   re-evaluated at every stage. With [`Switches::Locate`] (the default) the sides of
+//!   the contacts and of the path's end are frozen over a step and every crossing inside
+//!   it is located and met, so RK4 keeps fourth order across them.
 //! - `sampled`: every `1 / control_rate` s the controller reads the sensors and updates
 //!   its state by forward Euler ([`SampledController::update`]); the torque is held (zero-
 //!   order hold) while the plant takes `substeps` RK4 steps.
