@@ -247,6 +247,19 @@ def plot_force_errors(res: Result, ax: Any = None) -> Figure:
     )
 
 
+def _finish_axis_panels(fig: Figure, axs: Sequence[Axes], title: str) -> Figure:
+    """Label six per-axis force panels (x on top, y below, one column per finger)."""
+    for k, a in enumerate(axs):
+        a.set_title(AXES[k])
+        a.set_ylabel("[N]")
+        a.grid(True, alpha=0.3)
+    for a in axs[1::2]:
+        a.set_xlabel("t [s]")
+    axs[0].legend(fontsize="small")
+    fig.suptitle(title)
+    return fig
+
+
 def plot_torques(res: Result, ax: Any = None) -> Figure:
     """The control input ``tau`` and its terms (``tau_parts``: PD, NN, robust, force
     loop) per axis; six panels."""
@@ -255,14 +268,7 @@ def plot_torques(res: Result, ax: Any = None) -> Figure:
         a.plot(res.t, res.tau[:, k], color="k", lw=1.4, label="tau")
         for n, (part, values) in enumerate(res.tau_parts.items()):
             a.plot(res.t, values[:, k], color=f"C{n}", lw=1.0, label=_PART_LABELS.get(part, part))
-        a.set_title(AXES[k])
-        a.set_ylabel("[N]")
-        a.grid(True, alpha=0.3)
-    for a in axs[1::2]:
-        a.set_xlabel("t [s]")
-    axs[0].legend(fontsize="small")
-    fig.suptitle(f"Control input and its terms ({res.config.controller.kind})")
-    return fig
+    return _finish_axis_panels(fig, axs, f"Control input and its terms ({res.config.controller.kind})")
 
 
 def plot_learning(res: Result, ax: Any = None) -> Figure:
@@ -285,14 +291,7 @@ def plot_learning(res: Result, ax: Any = None) -> Figure:
     for k, a in enumerate(axs):
         a.plot(res.t, res.f_true[:, k], "k--", lw=1.0, label="f(h) true")
         a.plot(res.t, res.f_hat[:, k], color="C0", label="f_hat")
-        a.set_title(AXES[k])
-        a.set_ylabel("[N]")
-        a.grid(True, alpha=0.3)
-    for a in axs[1::2]:
-        a.set_xlabel("t [s]")
-    axs[0].legend(fontsize="small")
-    fig.suptitle(f"Learning ({res.config.controller.kind})")
-    return fig
+    return _finish_axis_panels(fig, axs, f"Learning ({res.config.controller.kind})")
 
 
 # ---------------------------------------------------------------------------- comparison
