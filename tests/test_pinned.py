@@ -1,0 +1,88 @@
+"""Pinned outputs: a hash of a few runs' logs, final states and metrics, taken before the
+core was reorganised, so that no refactor changes a result unseen.
+
+A change here is a change of behaviour: it needs its own commit that says why.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+import pytest
+
+import gripcore
+
+_ARRAYS = ("t", "q", "v", "z", "force", "tau", "f_hat", "f_true", "weights_norm")
+
+
+def _digest(res: gripcore.Result) -> str:
+    h = hashlib.sha256()
+    for name in _ARRAYS:
+        h.update(np.ascontiguousarray(getattr(res, name), dtype="<f8").tobytes())
+    for part in ("pd", "nn", "robust", "force"):
+        h.update(np.ascontiguousarray(res.tau_parts[part], dtype="<f8").tobytes())
+    for key in sorted(res.metrics):
+        h.update(key.encode())
+        h.update(np.ascontiguousarray(res.metrics[key], dtype="<f8").tobytes())
+    return h.hexdigest()[:32]
+
+
+def _case(name: str) -> gripcore.Config:
+    p = gripcore.presets
+    short = {"sim.t_end": 11.0}
+    cases = {
+        "case1_critic": p.paper_case1("critic").replace(**short),
+        "case2_pd": p.paper_case2("pd").replace(**short),
+        "case2_exact_ignore": p.paper_case2("exact").replace(
+            **short, **{"sim.switches": "ignore"}
+        ),
+        "case2_pid_sampled": p.paper_case2("pid").replace(
+            **short, **{"sim.mode": "sampled", "sim.control_rate": 500.0, "sim.substeps": 4}
+        ),
+        "case2_critic_everything": p.paper_case2("critic").replace(
+            **{
+                "sim.t_end": 11.0,
+                "controller.z_source": "observer",
+                "controller.basis": "tanh",
+                "controller.Gamma": 200.0,
+                "controller.kappa": 0.1,
+                "reference.kind": "min_jerk",
+                "friction.sign": "as-printed",
+                "friction.sigma0": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+                "observer.sigma0": 0.15,
+                "disturbance.kind": "sine",
+                "disturbance.amplitude": 0.01,
+                "disturbance.frequency": 2.0,
+                "noise.position": 1e-6,
+                "noise.force": 1e-3,
+                "sim.seed": 7,
+            }
+        ),
+        "case2_critic_sampled_noise": p.paper_case2("critic").replace(
+            **{
+                "sim.t_end": 11.0,
+                "sim.mode": "sampled",
+                "disturbance.kind": "noise",
+                "disturbance.amplitude": 0.02,
+                "noise.velocity": 1e-5,
+                "sim.seed": 3,
+            }
+        ),
+    }
+    return cases[name]
+
+
+PINNED = {
+    "case1_critic": "5460321b6e295964976fcac0b6233216",
+    "case2_pd": "efae15949a8423e3af0d763956883bde",
+    "case2_exact_ignore": "db1149c3c8cb3f3a27ecf7764bfab819",
+    "case2_pid_sampled": "7e9e1a4bdb4113e9d05442263f16fe2b",
+    "case2_critic_everything": "2dac05961edab76bd24bf396719d573d",
+    "case2_critic_sampled_noise": "7c97dfbe9908626692b9b79c06b443f3",
+}
+
+
+@pytest.mark.parametrize("name", sorted(PINNED))
+def test_outputs_are_pinned(name: str) -> None:
+    assert _digest(gripcore.simulate(_case(name))) == PINNED[name]
