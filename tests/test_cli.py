@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import tomllib
 
 import numpy as np
 import pytest
 
 import gripcore
 from gripcore.cli import format_metrics, main, parse_set
+from gripcore.config import _toml as tomllib
 from conftest import assert_results_identical, run_quiet
 
 

@@ -4,7 +4,6 @@ replace(), per-axis scalars, warnings."""
 from __future__ import annotations
 
 import math
-import tomllib
 import warnings
 
 import numpy as np
@@ -12,7 +11,8 @@ import pytest
 
 import gripcore
 from gripcore import Config, ConfigError, GripcoreWarning
-from gripcore.config import _dumps_toml
+from gripcore.config import _toml as tomllib
+from gripcore.simulate import coerce_config
 from conftest import assert_results_identical, run_quiet
 
 
@@ -48,9 +48,8 @@ def test_negative_sigma0(base):
 
 
 def test_negative_sigma0_on_one_axis_names_the_axis(base):
-    cfg = base.replace("friction.sigma0", [0.1, 0.1, -2.5, 0.1, 0.1, 0.1])
-    msg = _raises(lambda: gripcore.simulate(cfg))
-    assert "friction.sigma0[2]" in msg and "-2.5" in msg and "> 0" in msg
+    msg = _raises(lambda: base.replace("friction.sigma0", [0.1, 0.1, -2.5, 0.1, 0.1, 0.1]))
+    assert "friction.sigma0[2] (x2)" in msg and "-2.5" in msg and "> 0" in msg
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf])
@@ -78,8 +77,7 @@ def test_value_rules(base, path, value, rule):
 
 
 def test_sampled_substeps_zero(base):
-    cfg = base.replace_many({"sim.mode": "sampled", "sim.substeps": 0})
-    msg = _raises(lambda: gripcore.simulate(cfg))
+    msg = _raises(lambda: base.replace_many({"sim.mode": "sampled", "sim.substeps": 0}))
     assert "sim.substeps" in msg and ">= 1" in msg
 
 
@@ -106,12 +104,12 @@ def test_unknown_enum_word(base, path, words):
 
 
 def test_simulate_many_error_names_the_config_index(base):
-    cfgs = [base, base.replace("sim.dt", 0.0)]
+    cfgs = [base, {"sim": {"dt": 0.0}}]
     msg = _raises(lambda: gripcore.simulate_many(cfgs, threads=2))
     assert "configs[1]" in msg and "sim.dt" in msg
 
 
-# ------------------------------------------------------------------ structure (Python)
+# ------------------------------------------------------------------ structure
 
 
 def test_unknown_section_did_you_mean():
@@ -233,10 +231,10 @@ def test_dict_toml_path_and_config_give_identical_results(base, tmp_path):
 
 
 def test_preset_name_as_config_source():
-    cfg = gripcore.config.coerce_config("paper_case2")
+    cfg = coerce_config("paper_case2")
     assert cfg == gripcore.presets.paper_case2()
     with pytest.raises(FileNotFoundError):
-        gripcore.config.coerce_config("no_such_file.toml")
+        coerce_config("no_such_file.toml")
 
 
 @pytest.mark.parametrize(
@@ -269,8 +267,6 @@ def test_toml_round_trip_is_exact(cfg, tmp_path):
     assert back.to_core() == cfg.to_core()
     assert Config.from_toml_str(text) == cfg
     assert Config.from_dict(tomllib.loads(text)) == cfg
-    # The built-in writer (used without tomli_w) round-trips too.
-    assert Config.from_toml_str(_dumps_toml(cfg.to_dict())) == cfg
 
 
 def test_default_config_is_paper_case2_pd_and_matches_core_defaults():
@@ -419,19 +415,24 @@ def test_start_inside_object_warns(base):
 
 from hypothesis import given, settings, strategies as st  # noqa: E402
 
+# Valid values only (an invalid one cannot make a Config), every bit of them kept.
 _finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
-_axis = st.one_of(_finite, st.lists(_finite, min_size=6, max_size=6))
+_non_negative = st.floats(min_value=0.0, allow_infinity=False, width=64)
+
+
+def _axis(values):
+    return st.one_of(values, st.lists(values, min_size=6, max_size=6))
 
 
 @settings(max_examples=60, deadline=None, database=None)
-@given(ks=_axis, points=_axis, kv=_axis, dt=_finite, seed=st.integers(0, 2**63 - 1),
-       kind=st.sampled_from(["critic", "pd", "pid", "exact"]))
+@given(ks=_axis(_non_negative), points=_axis(_finite), kv=_axis(_non_negative),
+       dt=st.floats(1e-6, 12.0), seed=st.integers(0, 2**63 - 1),
+       kind=st.sampled_from(gripcore.presets.CONTROLLERS))
 def test_toml_round_trip_property(ks, points, kv, dt, seed, kind):
     cfg = Config().replace_many({"contact.ks": ks, "contact.points": points, "controller.Kv": kv,
                                  "sim.dt": dt, "sim.seed": seed, "controller.kind": kind})
     text = cfg.to_toml()
     assert Config.from_toml_str(text) == cfg
-    assert Config.from_toml_str(_dumps_toml(cfg.to_dict())) == cfg
 
 
 def test_config_error_pickles_across_processes():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import gripcore
-from gripcore import claims, reproduce
+from gripcore.paper import claims, reproduce
 
 pytestmark = pytest.mark.filterwarnings("ignore::gripcore.GripcoreWarning")
 

@@ -168,9 +168,11 @@ def test_paper_values(name):
     assert cfg.reference.end is None  # defaults to contact.points
     assert cfg.to_core()["reference"]["end"] == list(DEFAULT_CONTACT_POINTS)
     # gripcore's documented choices
-    assert (k.Gamma, k.P, k.K, k.eps, k.kappa, k.basis, k.z_source, k.B) == (
-        10.0, 1.0, 0.2, 1e-3, 1.0, "identity", "true", None
+    assert (k.Gamma, k.P, k.K, k.eps, k.kappa, k.basis, k.z_source) == (
+        10.0, 1.0, 0.2, 1e-3, 1.0, "identity", "true"
     )
+    # B selects v: hbar = B h = v, h = [v, v_d, e', z_hat]
+    assert k.B == tuple(tuple(1.0 if j == i else 0.0 for j in range(24)) for i in range(6))
     s = cfg.sim
     assert (s.t_end, s.dt, s.mode, s.log_every) == (12.0, 1e-3, "continuous", 10)
     if name == "paper_case1":

@@ -1,4 +1,4 @@
-"""Reliability (issue 5): every bad input gets a clear error, divergence is caught, runs
+"""Reliability: every bad input gets a clear error, divergence is caught, runs
 are reproducible, interruptible, thread-safe and bounded in memory.
 
 The fuzz runs in-process on purpose: a crash of the native core (segfault, abort, Rust
@@ -93,7 +93,7 @@ CONFIG_ERROR_NAMES_SOMETHING = re.compile(r"\b(" + "|".join(SECTIONS) + r"|confi
 
 
 def check_outcome(call):
-    """Run ``call()``; the contract of issue 5 for its outcome. Any exception other than
+    """Run ``call()``; the reliability contract for its outcome. Any exception other than
     ConfigError / SimulationDiverged propagates and fails the test."""
     try:
         out = call()
@@ -164,7 +164,7 @@ def _junk(moderate: bool, huge_ints: bool):
         st.just({"nested": {"junk": [1, [2, [3]]]}}),
         st.integers(-(10**6), 10**6),
     ]
-    if huge_ints:  # ints beyond float range (KNOWN DEFECT: OverflowError, see below)
+    if huge_ints:  # ints beyond the float range (see test_fixed_int_beyond_float_range_...)
         options.append(st.integers(2**1024, 2**1100).map(lambda n: n * (-1) ** (n % 2)))
     return st.one_of(options)
 
@@ -529,7 +529,8 @@ SHORT = {"sim.t_end": 0.01}
 
 
 def _bad(path, value, index=None):
-    """simulate() of the default config with one field changed; returns the error text."""
+    """The default config with one field changed: the ConfigError's text (raised at once,
+    by replace(), and not first by simulate())."""
     cfg = gripcore.Config().replace_many(SHORT)
     if index is not None:
         base = cfg.get(path)
@@ -540,9 +541,8 @@ def _bad(path, value, index=None):
         v = list(base) if isinstance(base, tuple) else [base] * 6
         v[index] = value
         value = v
-    cfg = cfg.replace(path, value)
     with pytest.raises(gripcore.ConfigError) as info:
-        gripcore.simulate(cfg)
+        cfg.replace(path, value)
     assert isinstance(info.value, ValueError)
     return str(info.value)
 
@@ -558,7 +558,7 @@ def test_positive_fields_reject_zero_and_negative(path, value):
 @pytest.mark.parametrize("path", POSITIVE_AXIS + OBSERVER_AXIS)
 def test_per_axis_errors_name_the_index(path):
     msg = _bad(path, -1.0, index=3)
-    assert f"{path}[3] must be > 0, got -1.0" in msg, msg
+    assert f"{path}[3] (y2) must be > 0, got -1.0" in msg, msg
 
 
 @pytest.mark.parametrize("path", GAIN_AXIS + GAIN_SCALAR + NON_NEGATIVE_AXIS)
@@ -567,7 +567,7 @@ def test_gains_and_non_negative_fields_reject_negative(path):
     assert path in msg and ">= 0" in msg and "-0.5" in msg, msg
     if path in GAIN_AXIS + NON_NEGATIVE_AXIS:
         msg = _bad(path, -0.5, index=5)
-        assert f"{path}[5] must be >= 0, got -0.5" in msg, msg
+        assert f"{path}[5] (y3) must be >= 0, got -0.5" in msg, msg
 
 
 @pytest.mark.parametrize("path", GAIN_AXIS + GAIN_SCALAR + ["gripper.m", "contact.ks"])
@@ -582,7 +582,7 @@ def test_non_finite_numbers_are_rejected_naming_the_field(path, value):
     assert path in msg and "must be finite" in msg, msg
     if path in ALL_AXIS:
         msg = _bad(path, value, index=2)
-        assert f"{path}[2] must be finite" in msg, msg
+        assert f"{path}[2] (x2) must be finite" in msg, msg
 
 
 @pytest.mark.parametrize("value", [NAN, INF])

@@ -1,4 +1,4 @@
-"""gripcore.sweep: grid order, exact agreement with gripcore.simulate, Monte Carlo seeds,
+"""gripcore.sweep (gripcore.study): grid order, exact agreement with gripcore.simulate, Monte Carlo seeds,
 executors (local, process pool, Dask), divergence, export, and the ``sweep`` command."""
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ pd = pytest.importorskip("pandas")
 import gripcore  # noqa: E402
 from gripcore._axes import AXES  # noqa: E402
 from gripcore.cli import main, parse_grid  # noqa: E402
-from gripcore.sweep import RUN_COLUMNS, grid_points  # noqa: E402
+from gripcore.study import RUN_COLUMNS, grid_points  # noqa: E402
 from conftest import assert_results_identical, run_quiet  # noqa: E402
 
 T_END = 1.0

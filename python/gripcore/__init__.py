@@ -8,26 +8,30 @@ adaptive-critic hybrid position/force controller of Jagannathan & Galan and its 
     sw = gripcore.sweep(cfg, grid={"controller.Kv": [10, 20, 40]}, runs=10, seed=1)
     sw.metrics                                                  # pandas DataFrame, one row a run
 
-The simulation runs in the Rust core ``gripcore._core``; this package handles
-configuration, results, sweeps and plots (plots need ``pip install 'gripcore[plot]'``,
-sweeps ``pip install 'gripcore[sweep]'``).
+The simulation runs in the Rust core ``gripcore._core``, which also owns the configuration's
+schema (every field, default, unit, rule and word) and validates every config. This package
+is laid out by role: :mod:`~gripcore.config` (:class:`Config`), :mod:`~gripcore.simulate`,
+:mod:`~gripcore.result`, :mod:`~gripcore.errors`, :mod:`~gripcore.plot` (needs
+``pip install 'gripcore[plot]'``), :mod:`~gripcore.study` (sweeps: ``pip install
+'gripcore[sweep]'``), :mod:`~gripcore.paper` (presets, claims, reproduction) and
+:mod:`~gripcore.cli`.
 """
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
+import sys
 
-from . import plot, presets
+from . import plot
+from ._version import __version__
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, SimulationDiverged
+from .paper import presets
 from .result import Result, load
 from .simulate import simulate, simulate_many
-from .sweep import SweepResult, sweep
+from .study import SweepResult, sweep
 
-try:
-    __version__: str = version("gripcore")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0"
+# ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
+sys.modules[f"{__name__}.presets"] = presets
 
 __all__ = [
     "Config",

@@ -1,29 +1,116 @@
 """Type stub of the native module ``gripcore._core`` (the Rust core, via PyO3)."""
 
-from typing import Any
+from typing import Any, Literal, TypedDict
+
+import numpy as np
+import numpy.typing as npt
 
 __version__: str
 
+FieldKind = Literal["float", "axis", "int", "word", "matrix"]
+
+class SchemaEntry(TypedDict):
+    """One field of the configuration, as :func:`schema` lists it."""
+
+    section: str
+    name: str
+    path: str
+    kind: FieldKind
+    shape: list[int]
+    optional: bool
+    default: Any
+    derived: str | None
+    unit: str
+    description: str
+    rule: str
+    words: list[str] | None
+
+class ErrorEntry(TypedDict):
+    """One violation in :attr:`ConfigError.errors`."""
+
+    field: str
+    index: int | list[int | None] | None
+    axis: str | None
+    value: Any
+    rule: str
+
+class Divergence(TypedDict):
+    """Where and when a run's state stopped being finite."""
+
+    t: float
+    axis: int
+    quantity: str
+    message: str
+
+class SimOutput(TypedDict):
+    """The dict :func:`simulate` returns: per-axis arrays are ``(n, 6)`` float64, time-major."""
+
+    t: npt.NDArray[np.float64]
+    q: npt.NDArray[np.float64]
+    q_des: npt.NDArray[np.float64]
+    v: npt.NDArray[np.float64]
+    v_des: npt.NDArray[np.float64]
+    z: npt.NDArray[np.float64]
+    force: npt.NDArray[np.float64]
+    force_des: npt.NDArray[np.float64]
+    tau: npt.NDArray[np.float64]
+    tau_pd: npt.NDArray[np.float64]
+    tau_nn: npt.NDArray[np.float64]
+    tau_robust: npt.NDArray[np.float64]
+    tau_force: npt.NDArray[np.float64]
+    f_true: npt.NDArray[np.float64]
+    f_hat: npt.NDArray[np.float64]
+    weights_norm: npt.NDArray[np.float64]
+    metrics: dict[str, float | npt.NDArray[Any]]
+    divergence: Divergence | None
+    steps: int
+    warnings: list[str]
+
 class ConfigError(ValueError):
-    """A configuration field has the wrong type or breaks a rule; the message names the
-    dotted field, the value and the rule (``friction.sigma0 must be > 0, got -1.0``)."""
+    """The configuration breaks the schema: every violation found is in :attr:`errors`,
+    and the message names them (``controller.Kv[0] (x1) must be >= 0, got -1.0``; several:
+    ``"2 errors: <first>; <second>"``, at most 5 listed, then ``"; and N more"``). Unknown
+    keys, sections and words carry a did-you-mean. Pickles with its errors."""
 
-def simulate(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Run one simulation of a ``Config.to_core()`` dict.
+    errors: list[ErrorEntry]
 
-    Returns a dict with ``"t"`` (n,), ``"q"``, ``"q_des"``, ``"v"``, ``"v_des"``, ``"z"``,
-    ``"force"``, ``"force_des"``, ``"tau"``, ``"tau_pd"``, ``"tau_nn"``, ``"tau_robust"``,
-    ``"tau_force"``, ``"f_true"``, ``"f_hat"`` (each (n, 6) float64), ``"weights_norm"``
-    (n,), ``"metrics"`` (str -> float or (6,) array), ``"divergence"`` (``None`` or
-    ``{"t": float, "axis": int, "quantity": str, "message": str}``), ``"steps"`` (int)
-    and ``"warnings"`` (list of str). The GIL is released for the run; Ctrl-C raises
-    ``KeyboardInterrupt``.
+def schema() -> list[SchemaEntry]:
+    """Every configuration field in TOML order (sections gripper, friction, contact,
+    reference, force, controller, observer, disturbance, noise, sim): its kind, shape,
+    default, unit, one-line description, rule and, for a ``"word"``, the words it takes.
+    An optional field's ``None`` means the default derived from the field named in
+    ``derived`` (``reference.end`` from ``contact.points``, ``observer.*`` from
+    ``friction.*``)."""
+
+def default_config() -> dict[str, dict[str, Any]]:
+    """The defaults as a nested dict, every section and field: a per-axis default is a
+    float when it is the same on all six axes, else a list of six."""
+
+def validate(cfg: dict[str, Any]) -> None:
+    """Check a nested dict of sections (missing sections and fields take their defaults;
+    ``None`` for an optional field means its derived default; a per-axis field is a number
+    or a list of 6; ``B`` a 6 x 24 nested list).
 
     Raises:
-        ConfigError: invalid value or type, naming the field.
+        ConfigError: listing every violation (types, words, unknown keys, value rules,
+            cross-field rules).
     """
 
-def simulate_many(cfgs: list[dict[str, Any]], threads: int | None = None) -> list[dict[str, Any]]:
+def simulate(cfg: dict[str, Any]) -> SimOutput:
+    """Run one simulation of a ``Config.to_core()`` dict. The GIL is released for the run;
+    Ctrl-C raises ``KeyboardInterrupt``. ``divergence`` is ``None`` unless the state stopped
+    being finite (or left its bound), in which case the log ends at the last good sample.
+
+    Raises:
+        ConfigError: as :func:`validate`.
+    """
+
+def simulate_many(cfgs: list[dict[str, Any]], threads: int | None = None) -> list[SimOutput]:
     """Run several simulations in parallel on ``threads`` worker threads (``None``: one
     per core), the GIL released; one output dict per input, in order, each identical to
-    :func:`simulate` of the same config."""
+    :func:`simulate` of the same config.
+
+    Raises:
+        ConfigError: an invalid config (the message names its index, ``configs[1]: ...``),
+            or ``threads`` < 1.
+    """

@@ -1,9 +1,11 @@
 """Exceptions and warnings raised by gripcore.
 
 * :class:`ConfigError` (a :class:`ValueError`) is defined by the native core
-  ``gripcore._core`` and re-exported here, so that Python-side structure/type checks and
-  the core's value checks raise the same class. Its message names the dotted field, the
-  value and the rule: ``friction.sigma0 must be > 0, got -1.0``.
+  ``gripcore._core``, which validates every config. ``ConfigError.errors`` lists every
+  violation found, each a dict ``{"field", "index", "axis", "value", "rule"}``
+  (``{"field": "controller.Kv", "index": 0, "axis": "x1", "value": -1.0,
+  "rule": "must be >= 0"}``); the message names them (the first few, and how many more):
+  ``controller.Kv[0] (x1) must be >= 0, got -1.0``.
 * :class:`SimulationDiverged` says when, on which axis and in which quantity the state
   stopped being finite, and carries the partial :class:`~gripcore.result.Result`.
 * :class:`GripcoreWarning` is the category of the core's warnings (e.g. ``fs < fc``: no
@@ -12,7 +14,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 from ._axes import axis_name
 from ._core import ConfigError
@@ -21,6 +23,24 @@ if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
 
 __all__ = ["ConfigError", "GripcoreWarning", "SimulationDiverged"]
+
+
+def config_error(message: str, errors: Iterable[Mapping[str, Any]] = ()) -> ConfigError:
+    """A :class:`ConfigError` with ``message`` and ``.errors`` (for the errors that Python
+    finds: a file that is not TOML, an unknown preset, a path that is not 'section.field')."""
+    e = ConfigError(message)
+    e.errors = [dict(x) for x in errors]
+    return e
+
+
+def in_context(e: ConfigError, where: str) -> ConfigError:
+    """``e`` with ``where`` in front of its message (``"cfg.toml: ..."``), same ``.errors``."""
+    return config_error(f"{where}: {e}", getattr(e, "errors", ()))
+
+
+def one_error(field: str, rule: str, value: Any = None) -> list[dict[str, Any]]:
+    """``.errors`` for a single violation without an index."""
+    return [{"field": field, "index": None, "axis": None, "value": value, "rule": rule}]
 
 
 class GripcoreWarning(UserWarning):

@@ -15,11 +15,12 @@ from __future__ import annotations
 import math
 import os
 import sys
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
 from ._axes import AXES, N_FINGERS
+from .config.geometry import DEFAULT_CONTACT_POINTS, FINGER_ANGLES_DEG, OBJECT_RADIUS, START_RADIUS
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -28,6 +29,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
 
 __all__ = [
+    "KINDS",
     "compare",
     "plot_errors",
     "plot_force_errors",
@@ -127,7 +129,7 @@ def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
     (x, y) axis frame; the start (``reference.start``) and the contact point
     (``contact.points``) are marked and the object region ``x > xs or y > ys`` is shaded.
     ``frame="world"``: one panel with the three fingers placed around the object by the
-    default geometry of :mod:`gripcore.config` (the disc is drawn when ``contact.points``
+    default geometry of :mod:`gripcore.config.geometry` (the disc is drawn when ``contact.points``
     is the default).
     """
     if frame == "world":
@@ -160,8 +162,6 @@ def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
 
 
 def _plot_paths_world(res: Result, ax: Any) -> Figure:
-    from .config import DEFAULT_CONTACT_POINTS, FINGER_ANGLES_DEG, OBJECT_RADIUS, START_RADIUS
-
     fig, (a,) = _panels(ax, 1, 1, 1, (6, 6), "plot_paths(frame='world')")
     points = _expanded(res, "contact", "points")
     if np.allclose(points, DEFAULT_CONTACT_POINTS):
@@ -353,3 +353,15 @@ def compare(
         a.set_xlabel("t [s]")
     axs[0].legend(fontsize="small")
     return fig
+
+
+KINDS: dict[str, Callable[..., Figure]] = {
+    "paths": plot_paths,
+    "errors": plot_errors,
+    "forces": plot_forces,
+    "force_errors": plot_force_errors,
+    "torques": plot_torques,
+    "learning": plot_learning,
+}
+"""The plot kinds, name -> function ``(result, ax=None, **kwargs) -> Figure``: the names
+:meth:`Result.plot <gripcore.result.Result.plot>` and ``gripcore run --plot-kind`` take."""

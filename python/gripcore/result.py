@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
+from . import plot as _plot
 from ._axes import AXES, N_AXES
 from .config import Config
 
@@ -236,21 +237,11 @@ class Result:
     # ------------------------------------------------------------------ plots
 
     def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
-        """Plot ``kind``: ``"paths"``, ``"errors"``, ``"forces"``, ``"force_errors"``, ``"torques"`` or
-        ``"learning"`` (see :mod:`gripcore.plot`). Returns the Figure."""
-        from . import plot as _plot
-
-        fns = {
-            "paths": _plot.plot_paths,
-            "errors": _plot.plot_errors,
-            "forces": _plot.plot_forces,
-            "force_errors": _plot.plot_force_errors,
-            "torques": _plot.plot_torques,
-            "learning": _plot.plot_learning,
-        }
-        if kind not in fns:
-            raise ValueError(f"kind must be one of {', '.join(fns)}, got {kind!r}")
-        return fns[kind](self, ax=ax, **kwargs)
+        """Plot ``kind``, one of :data:`gripcore.plot.KINDS`: ``"paths"``, ``"errors"``,
+        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``. Returns the Figure."""
+        if kind not in _plot.KINDS:
+            raise ValueError(f"kind must be one of {', '.join(_plot.KINDS)}, got {kind!r}")
+        return _plot.KINDS[kind](self, ax=ax, **kwargs)
 
     def plot_paths(self, ax: Any = None, **kwargs: Any) -> Figure:
         """Paths in each finger's frame; see :func:`gripcore.plot.plot_paths`."""

@@ -9,19 +9,16 @@ state stopped being finite.
 
 from __future__ import annotations
 
-import os
 import warnings
-from typing import Any, Iterable, Mapping, Union
+from typing import Any, Iterable, Mapping
 
 from . import _core
-from .config import Config, coerce_config
-from .errors import GripcoreWarning, SimulationDiverged
+from ._sources import ConfigLike, coerce_config
+from .config import Config
+from .errors import ConfigError, GripcoreWarning, SimulationDiverged, in_context
 from .result import Result
 
-__all__ = ["ConfigLike", "simulate", "simulate_many"]
-
-ConfigLike = Union[Config, Mapping[str, Any], str, "os.PathLike[str]"]
-"""Anything :func:`~gripcore.config.coerce_config` accepts."""
+__all__ = ["ConfigLike", "coerce_config", "simulate", "simulate_many"]
 
 
 def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
@@ -38,10 +35,10 @@ def simulate(cfg: ConfigLike) -> Result:
     """Run one simulation.
 
     Args:
-        cfg: a :class:`Config`, a nested dict, or a path to a TOML file.
+        cfg: a :class:`Config`, a nested dict, a path to a TOML file, or a preset's name.
 
     Raises:
-        ConfigError: a field has the wrong type or breaks a rule (named in the message).
+        ConfigError: the config is invalid (``.errors`` lists every violation).
         SimulationDiverged: the state stopped being finite; ``.result`` holds the run so far.
     """
     cfg = coerce_config(cfg)
@@ -54,9 +51,15 @@ def simulate_many(cfgs: Iterable[ConfigLike], threads: int | None = None) -> lis
     ``None`` = the core's default). Results come back in input order.
 
     Raises:
+        ConfigError: a config is invalid (the message names its index, ``configs[1]: ...``).
         SimulationDiverged: for the first (in input order) run that diverged.
     """
-    configs = [coerce_config(c) for c in cfgs]
+    configs = []
+    for i, c in enumerate(cfgs):
+        try:
+            configs.append(coerce_config(c))
+        except ConfigError as e:
+            raise in_context(e, f"configs[{i}]") from None
     outs = _core.simulate_many([c.to_core() for c in configs], threads)
     results = []
     for out, cfg in zip(outs, configs):  # a loop, not a comprehension: keeps stacklevel exact

@@ -3,7 +3,7 @@ verdict fixed before any run: *reproduced*, *partly* or *not reproduced*.
 
 Every threshold is set here, once, from the task and not from the results:
 
-- ``band``: the settling band of :mod:`gripcore.metrics`, 2 % of the longest path
+- ``band``: the settling band of the core's metrics (``settling_band``), 2 % of the longest path
   (0.97 mm with the preset geometry). "Close to zero" tracking and "no damage" both mean
   within the band.
 - the approach phase: ``1 s <= t < first contact`` (and before the path ends), where
@@ -20,7 +20,7 @@ from typing import Mapping
 
 import numpy as np
 
-from .result import Result
+from ..result import Result
 
 __all__ = ["Claim", "VERDICTS", "approach_error", "evaluate"]
 

@@ -1,0 +1,73 @@
+"""The ``gripcore`` command line (entry point ``gripcore.cli:main``).
+
+    gripcore run CONFIG.toml|PRESET [--controller KIND] [--set section.field=value ...]
+                 [--plot FILE.png [--plot-kind KIND]] [--save FILE.npz]
+    gripcore presets
+    gripcore config PRESET [--controller KIND] [--set section.field=value ...]
+    gripcore sweep CONFIG.toml|PRESET --grid section.field=v1,v2,... [--grid ...]
+                   [--runs N] [--seed S] [--controller KIND] [--set ...] [--out FILE.csv|.parquet]
+                   [--metrics NAME,...] [--threads N] [--processes N] [--no-progress]
+    gripcore reproduce ...          (gripcore.paper.reproduce)
+
+``--set`` values are TOML values (``controller.Kv=30``, ``controller.kind="pd"``,
+``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string
+(``controller.kind=pd``); ``--grid`` values are TOML values separated by commas outside
+brackets and quotes (``--grid contact.ks=300,[100,200,300,300,300,300]``). Exit codes: 0
+success (a sweep succeeds even when some of its runs diverged: they are rows), 1 the run
+failed (diverged, plotting unavailable), 2 bad usage or configuration.
+
+One module per subcommand (:mod:`~gripcore.cli.run`, :mod:`~gripcore.cli.presets` for
+``presets`` and ``config``, :mod:`~gripcore.cli.sweep`, :mod:`~gripcore.cli.reproduce`);
+``--controller`` takes the core's words for ``controller.kind``, ``--plot-kind`` the names
+of :data:`gripcore.plot.KINDS`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+from .._version import __version__
+from ..errors import ConfigError
+from . import presets, reproduce, run, sweep
+from ._common import UsageError, parse_grid, parse_set
+from ._tables import format_metrics, format_sweep
+
+__all__ = ["build_parser", "format_metrics", "format_sweep", "main", "parse_grid", "parse_set"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``gripcore`` argument parser."""
+    p = argparse.ArgumentParser(
+        prog="gripcore",
+        description="Simulate a three-finger gripper under grasping controllers "
+        "(Jagannathan & Galan, adaptive critic NN).",
+    )
+    p.add_argument("--version", action="version", version=f"gripcore {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    run.add_parser(sub)
+    presets.add_parsers(sub)
+    sweep.add_parser(sub)
+    reproduce.add_parser(sub)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    out, err = sys.stdout, sys.stderr
+    try:
+        if argv and argv[0] == "reproduce":
+            return reproduce.command(argv[1:])
+        parser = build_parser()
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as e:  # --help, --version, usage errors
+            return int(e.code or 0) if not isinstance(e.code, str) else 2
+        if args.command == "reproduce":
+            return reproduce.command([])
+        return int(args.func(args, out, err))
+    except (ConfigError, UsageError, FileNotFoundError) as e:
+        print(f"error: {e}", file=err)
+        return 2

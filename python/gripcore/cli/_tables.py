@@ -1,0 +1,103 @@
+"""Aligned text tables: a run's metrics, a sweep's summary."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+from .._axes import AXES
+from ._common import UsageError
+
+__all__ = ["format_metrics", "format_sweep"]
+
+
+def _fmt(v: Any) -> str:
+    if type(v).__name__ in ("bool", "bool_"):
+        return "yes" if v else "no"
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return f"{v:.4g}"
+
+
+def format_metrics(metrics: dict[str, Any]) -> str:
+    """The metrics as an aligned text table: scalars in column ``all``, per-axis metrics
+    one column per axis."""
+    header = ["metric", "all", *AXES]
+    rows = []
+    for name, value in metrics.items():
+        if getattr(value, "ndim", 0) == 1 and len(value) == len(AXES):
+            rows.append([name, "", *(_fmt(x) for x in value)])
+        else:
+            rows.append([name, _fmt(value), *([""] * len(AXES))])
+    widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
+    lines = []
+    for r in [header, *rows]:
+        cells = [r[0].ljust(widths[0])] + [r[c].rjust(widths[c]) for c in range(1, len(r))]
+        lines.append("  ".join(cells).rstrip())
+    lines.insert(1, "-" * len(lines[0]))
+    return "\n".join(lines)
+
+
+def _fmt_cell(v: Any) -> str:
+    if isinstance(v, str):
+        return v
+    if v is None:
+        return ""
+    if getattr(v, "ndim", 0) == 1 or isinstance(v, (list, tuple)):
+        return "[" + ",".join(_fmt(x) for x in v) + "]"
+    try:
+        return _fmt(v)
+    except (TypeError, ValueError):
+        return str(v)
+
+
+def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
+    """A sweep's :meth:`~gripcore.study.SweepResult.summary` as an aligned text table, one
+    line per grid point: the swept fields, ``runs`` (when more than one), ``diverged``,
+    then the metrics (mean over the point's runs that did not diverge; per-axis metrics
+    as ``name_count``, axes where true, or ``name_maxabs``, the largest magnitude).
+    ``metrics``: the metric names to show (default: all)."""
+    summary = sw.summary()
+    fields = list(sw.fields)
+    fixed = {"point", "runs", "diverged", *fields}
+    metric_cols = [c for c in summary.columns if c not in fixed]
+    if metrics:
+        chosen = []
+        for name in metrics:
+            hits = [c for c in metric_cols if c == name or c in (f"{name}_count", f"{name}_maxabs")]
+            if not hits:
+                names = sorted({c.rsplit("_", 1)[0] if c.endswith(("_count", "_maxabs")) else c
+                                for c in metric_cols})
+                raise UsageError(f"--metrics: no metric {name!r}; metrics are {', '.join(names)}")
+            chosen += hits
+        metric_cols = chosen
+    many = (sw.runs or 1) > 1
+    header = [*(fields or ["point"]), *(["runs"] if many else []), "diverged", *metric_cols]
+    rows = []
+    first = sw.metrics.groupby("point").head(1).set_index("point")
+    for _, r in summary.iterrows():
+        cells = [_fmt_cell(r[f]) for f in fields] if fields else [str(int(r["point"]))]
+        if many:
+            cells.append(str(int(r["runs"])))
+            cells.append(str(int(r["diverged"])))
+        elif int(r["diverged"]):
+            d = first.loc[int(r["point"])]
+            cells.append(f"at {_fmt(d['diverged_t'])} s, {d['diverged_axis']}")
+        else:
+            cells.append("no")
+        for c in metric_cols:
+            v = r[c]
+            cells.append("-" if int(r["diverged"]) == int(r["runs"]) else _fmt_cell(v))
+        rows.append(cells)
+    widths = [max(len(row[c]) for row in [header, *rows]) for c in range(len(header))]
+    nf = len(fields) or 1
+    lines = []
+    for row in [header, *rows]:
+        cells = [row[c].ljust(widths[c]) if c < nf else row[c].rjust(widths[c])
+                 for c in range(len(row))]
+        lines.append("  ".join(cells).rstrip())
+    lines.insert(1, "-" * max(len(line) for line in lines))
+    return "\n".join(lines)
