@@ -4,15 +4,12 @@
 #![allow(missing_docs, clippy::expect_used)] // a bench binary: criterion macros, a known-valid config
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use gripcore::closed_loop::{ClosedLoop, Mode};
-use gripcore::control::critic::Critic;
-use gripcore::control::exact::Exact;
-use gripcore::control::pd::Pd;
 use gripcore::control::{Controller, ControllerKind, Measurement, Setpoint, Truth};
 use gripcore::integrate::rk4;
-use gripcore::log::NullSink;
-use gripcore::params::Config;
 use gripcore::plant::PlantState;
+use gripcore::sim::log::NullSink;
+use gripcore::sim::{ClosedLoop, Mode};
+use gripcore::Config;
 use gripcore::{Params, Vector6};
 use std::hint::black_box;
 
@@ -20,7 +17,7 @@ fn params(kind: ControllerKind, mode: Mode) -> Params {
     let mut c = Config::default();
     c.controller.kind = kind;
     c.sim.mode = mode;
-    Params::new(c).expect("the default config is valid")
+    c.validate().expect("the default config is valid")
 }
 
 fn inputs() -> (Measurement, Truth, Setpoint) {
@@ -61,9 +58,9 @@ fn step<C: Controller>(c: &mut Criterion, name: &str, ctrl: C) {
 
 fn controller_step(c: &mut Criterion) {
     let p = params(ControllerKind::Critic, Mode::Continuous);
-    step(c, "critic", Critic::new(&p));
-    step(c, "pd", Pd::new(&p));
-    step(c, "exact", Exact::new(&p));
+    step(c, "critic", p.controller().critic());
+    step(c, "pd", p.controller().pd());
+    step(c, "exact", p.controller().exact());
 }
 
 fn plant_rk4_step(c: &mut Criterion) {
@@ -92,7 +89,7 @@ fn closed_loop(c: &mut Criterion) {
         let p = params(ControllerKind::Critic, mode);
         g.bench_with_input(BenchmarkId::from_parameter(name), &p, |b, p| {
             b.iter(|| {
-                let mut sim = ClosedLoop::new(p, Critic::new(p));
+                let mut sim = ClosedLoop::new(p, p.controller().critic());
                 black_box(sim.run(&mut NullSink, || true))
             })
         });

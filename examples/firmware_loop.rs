@@ -14,13 +14,12 @@
 #[path = "common/stats.rs"]
 mod stats;
 
-use gripcore::closed_loop::Mode;
-use gripcore::control::critic::Critic;
 use gripcore::control::sampled::SampledController;
 use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
 use gripcore::integrate::rk4;
-use gripcore::params::Config;
 use gripcore::plant::PlantState;
+use gripcore::sim::Mode;
+use gripcore::Config;
 use gripcore::{Params, Vector6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -64,7 +63,7 @@ fn run(rate_hz: f64, seconds: f64) {
     cfg.controller.kind = ControllerKind::Critic;
     cfg.sim.mode = Mode::Sampled;
     cfg.sim.control_rate = rate_hz;
-    let params = match Params::new(cfg) {
+    let params = match cfg.validate() {
         Ok(p) => p,
         Err(e) => {
             eprintln!("invalid parameters: {e}");
@@ -73,7 +72,7 @@ fn run(rate_hz: f64, seconds: f64) {
     };
     let period = 1.0 / rate_hz;
     let budget = Duration::from_secs_f64(period);
-    let mut controller = SampledController::new(Critic::embedded(&params), period); // z from the observer
+    let mut controller = SampledController::new(params.controller().critic().embedded(), period); // z from the observer
     let mut hw = Hardware {
         params,
         state: PlantState::at_rest(params.reference().start),

@@ -7,12 +7,11 @@
 #[path = "common/stats.rs"]
 mod stats;
 
-use gripcore::closed_loop::{ClosedLoop, Mode};
-use gripcore::control::critic::Critic;
 use gripcore::control::sampled::SampledController;
 use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
-use gripcore::log::NullSink;
-use gripcore::params::Config;
+use gripcore::sim::log::NullSink;
+use gripcore::sim::{ClosedLoop, Mode};
+use gripcore::Config;
 use gripcore::{Params, Vector6};
 use std::hint::black_box;
 use std::time::Instant;
@@ -22,7 +21,7 @@ fn params(rate: f64) -> Option<Params> {
     c.controller.kind = ControllerKind::Critic;
     c.sim.mode = Mode::Sampled;
     c.sim.control_rate = rate;
-    Params::new(c)
+    c.validate()
         .map_err(|e| eprintln!("invalid parameters: {e}"))
         .ok()
 }
@@ -35,7 +34,7 @@ fn main() {
     for rate in [1_000.0, 10_000.0] {
         let Some(p) = params(rate) else { return };
         // Controller update alone, timed per cycle over the 12 s task.
-        let mut ctrl = SampledController::new(Critic::new(&p), 1.0 / rate);
+        let mut ctrl = SampledController::new(p.controller().critic(), 1.0 / rate);
         let n = (p.sim().steps) as usize;
         let mut times = Vec::with_capacity(n);
         let mut q = p.reference().start;
@@ -59,7 +58,7 @@ fn main() {
         let st = stats::Stats::of(&mut times);
         // Whole sampled closed loop: simulated seconds per wall second.
         let t0 = Instant::now();
-        let out = ClosedLoop::new(&p, Critic::new(&p)).run(&mut NullSink, || true);
+        let out = ClosedLoop::new(&p, p.controller().critic()).run(&mut NullSink, || true);
         let wall = t0.elapsed().as_secs_f64();
         let rtf = out.steps as f64 / rate / wall;
         let budget_ns = 1e9 / rate;

@@ -1,351 +1,293 @@
-//! Python dict -> core `Config`: types and enum words are checked here (naming the field);
-//! value rules are the core's (`Params::new`). A missing field keeps the core's default.
+//! Python dict -> core `Config`, driven by the core's schema: every key is looked up in
+//! it, every value read by its field's kind. Nothing here knows a field by name. All
+//! violations are collected (unknown sections, keys and words with "did you mean",
+//! wrong types), and the core's rules are checked too.
 
-use gripcore::closed_loop::{Mode, Switches};
-use gripcore::control::critic::{Basis, DesignMatrix, ZSource};
-use gripcore::control::{ControllerKind, ForceGate};
-use gripcore::disturbance::DisturbanceKind;
-use gripcore::friction::FrictionSign;
-use gripcore::params::{Config, FrictionModel};
-use gripcore::plant::MassFormula;
-use gripcore::reference::ReferenceKind;
-use gripcore::Vector6;
+use gripcore::config::schema::{FieldMut, Section};
+use gripcore::config::SECTIONS;
+use gripcore::control::critic::{DesignMatrix, INPUTS};
+use gripcore::error::Index;
+use gripcore::{Config, Params, Vector6};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::{PyBool, PyDict, PyString};
 
-use crate::ConfigError;
+use crate::errors::{closest, from_core, hint, Violation};
 
-fn type_error(path: &str, rule: &str, value: &Bound<'_, PyAny>) -> PyErr {
-    let shown = value
-        .repr()
-        .map(|r| r.to_string())
-        .unwrap_or_else(|_| "?".into());
-    ConfigError::new_err(format!("{path} {rule}, got {shown}"))
+/// Reads one field's value into its slot, recording what is wrong.
+struct Reader<'a> {
+    path: String,
+    errors: &'a mut Vec<Violation>,
 }
 
-/// One section of the config dict, with its name for error messages.
-pub struct Section<'py> {
-    name: &'static str,
-    dict: Option<Bound<'py, PyDict>>,
-}
+impl Reader<'_> {
+    fn fail(&mut self, index: Option<Index>, value: &Bound<'_, PyAny>, rule: &str) {
+        self.errors
+            .push(Violation::new(&self.path, index, value, rule));
+    }
 
-impl<'py> Section<'py> {
-    pub fn of(cfg: &Bound<'py, PyDict>, name: &'static str) -> PyResult<Self> {
-        let dict = match cfg.get_item(name)? {
-            None => None,
-            Some(v) if v.is_none() => None,
-            Some(v) => match v.cast::<PyDict>() {
-                Ok(d) => Some(d.clone()),
-                Err(_) => return Err(type_error(name, "must be a table (dict)", &v)),
-            },
+    fn number(&mut self, index: Option<Index>, v: &Bound<'_, PyAny>) -> Option<f64> {
+        let x = if v.is_instance_of::<PyString>() || v.is_instance_of::<PyBool>() {
+            None
+        } else {
+            v.extract::<f64>().ok()
         };
-        Ok(Section { name, dict })
+        if x.is_none() {
+            self.fail(index, v, "must be a number");
+        }
+        x
     }
 
-    fn get(&self, field: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        match &self.dict {
-            None => Ok(None),
-            Some(d) => Ok(d.get_item(field)?.filter(|v| !v.is_none())),
+    fn integer(&mut self, v: &Bound<'_, PyAny>) -> Option<u64> {
+        let rule = "must be a non-negative integer";
+        if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
+            self.fail(None, v, rule);
+            return None;
         }
-    }
-
-    fn path(&self, field: &str) -> String {
-        format!("{}.{}", self.name, field)
-    }
-
-    fn number(&self, field: &str, v: &Bound<'py, PyAny>) -> PyResult<f64> {
-        if v.is_instance_of::<PyString>() || v.is_instance_of::<pyo3::types::PyBool>() {
-            return Err(type_error(&self.path(field), "must be a number", v));
-        }
-        v.extract::<f64>()
-            .map_err(|_| type_error(&self.path(field), "must be a number", v))
-    }
-
-    /// A scalar float field.
-    pub fn f64(&self, field: &str, into: &mut f64) -> PyResult<()> {
-        if let Some(v) = self.get(field)? {
-            *into = self.number(field, &v)?;
-        }
-        Ok(())
-    }
-
-    /// A non-negative integer field.
-    pub fn uint<T: TryFrom<u64>>(&self, field: &str, into: &mut T) -> PyResult<()> {
-        if let Some(v) = self.get(field)? {
-            let rule = "must be a non-negative integer";
-            if v.is_instance_of::<pyo3::types::PyBool>() {
-                return Err(type_error(&self.path(field), rule, &v));
-            }
-            let n: u64 = v
-                .extract()
-                .map_err(|_| type_error(&self.path(field), rule, &v))?;
-            *into =
-                T::try_from(n).map_err(|_| type_error(&self.path(field), "is too large", &v))?;
-        }
-        Ok(())
-    }
-
-    /// A per-axis field: a number (same on all six axes) or a sequence of six numbers.
-    pub fn vec6(&self, field: &str, into: &mut Vector6) -> PyResult<()> {
-        let Some(v) = self.get(field)? else {
-            return Ok(());
-        };
-        let rule = "must be a number or a list of 6 numbers";
-        if let Ok(x) = self.number(field, &v) {
-            *into = Vector6::repeat(x);
-            return Ok(());
-        }
-        if v.is_instance_of::<PyString>() {
-            return Err(type_error(&self.path(field), rule, &v));
-        }
-        let items: Vec<Bound<'py, PyAny>> = v
-            .try_iter()
-            .map_err(|_| type_error(&self.path(field), rule, &v))?
-            .collect::<PyResult<_>>()?;
-        if items.len() != gripcore::AXES {
-            return Err(type_error(&self.path(field), rule, &v));
-        }
-        for (i, (slot, item)) in into.iter_mut().zip(items.iter()).enumerate() {
-            *slot = self.number(&format!("{field}[{i}]"), item)?;
-        }
-        Ok(())
-    }
-
-    /// `controller.B`: a 6 x 24 nested sequence (None keeps the default).
-    pub fn design_matrix(&self, field: &str, into: &mut DesignMatrix) -> PyResult<()> {
-        let Some(v) = self.get(field)? else {
-            return Ok(());
-        };
-        let rule = "must be a 6 x 24 matrix (6 rows of 24 numbers)";
-        let rows: Vec<Bound<'py, PyAny>> = match v.try_iter() {
-            Ok(it) if !v.is_instance_of::<PyString>() => it.collect::<PyResult<_>>()?,
-            _ => return Err(type_error(&self.path(field), rule, &v)),
-        };
-        if rows.len() != 6 {
-            return Err(type_error(&self.path(field), rule, &v));
-        }
-        for (i, row) in rows.iter().enumerate() {
-            let cols: Vec<Bound<'py, PyAny>> = match row.try_iter() {
-                Ok(it) if !row.is_instance_of::<PyString>() => it.collect::<PyResult<_>>()?,
-                _ => return Err(type_error(&self.path(field), rule, &v)),
+        // An integral float (10.0) is the integer it spells.
+        let n = v.extract::<u64>().ok().or_else(|| {
+            v.extract::<f64>()
+                .ok()
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= u64::MAX as f64)
+                .map(|x| x as u64)
+        });
+        if n.is_none() {
+            let rule = match v.extract::<i128>() {
+                Ok(i) if i > 0 => "is too large",
+                _ => rule,
             };
-            if cols.len() != 24 {
-                return Err(type_error(
-                    &self.path(&format!("{field}[{i}]")),
-                    "must have 24 numbers",
-                    row,
-                ));
+            self.fail(None, v, rule);
+        }
+        n
+    }
+
+    /// The items of a sequence (not a string, a number or a mapping).
+    fn items<'py>(
+        &mut self,
+        v: &Bound<'py, PyAny>,
+        len: usize,
+        rule: &str,
+    ) -> Option<Vec<Bound<'py, PyAny>>> {
+        let items = if v.is_instance_of::<PyString>() || v.is_instance_of::<PyDict>() {
+            None
+        } else {
+            v.try_iter()
+                .ok()
+                .and_then(|it| it.collect::<PyResult<Vec<_>>>().ok())
+        };
+        match items {
+            Some(items) if items.len() == len => Some(items),
+            _ => {
+                self.fail(None, v, rule);
+                None
             }
+        }
+    }
+
+    fn axes(&mut self, v: &Bound<'_, PyAny>) -> Option<Vector6> {
+        if !(v.is_instance_of::<PyString>() || v.is_instance_of::<PyBool>()) {
+            if let Ok(x) = v.extract::<f64>() {
+                return Some(Vector6::repeat(x));
+            }
+        }
+        let items = self.items(v, gripcore::AXES, "must be a number or a list of 6 numbers")?;
+        let mut out = Vector6::zeros();
+        let mut ok = true;
+        for (i, (slot, item)) in out.iter_mut().zip(&items).enumerate() {
+            match self.number(Some(Index::Axis(i)), item) {
+                Some(x) => *slot = x,
+                None => ok = false,
+            }
+        }
+        ok.then_some(out)
+    }
+
+    fn matrix(&mut self, v: &Bound<'_, PyAny>) -> Option<DesignMatrix> {
+        let (rows_n, cols_n) = (gripcore::AXES, INPUTS);
+        let rule = "must be a 6 x 24 matrix (6 rows of 24 numbers)";
+        let rows = self.items(v, rows_n, rule)?;
+        let mut out = DesignMatrix::zeros();
+        let mut ok = true;
+        for (i, row) in rows.iter().enumerate() {
+            let Some(cols) = self.items(row, cols_n, rule) else {
+                ok = false;
+                continue;
+            };
             for (j, c) in cols.iter().enumerate() {
-                if let Some(slot) = into.get_mut((i, j)) {
-                    *slot = self.number(&format!("{field}[{i}][{j}]"), c)?;
+                match (
+                    self.number(Some(Index::Entry(i, j)), c),
+                    out.get_mut((i, j)),
+                ) {
+                    (Some(x), Some(slot)) => *slot = x,
+                    _ => ok = false,
                 }
             }
         }
-        Ok(())
+        ok.then_some(out)
     }
 
-    /// An enumerated word.
-    pub fn word<T: Copy>(&self, field: &str, words: &[(&str, T)], into: &mut T) -> PyResult<()> {
-        let Some(v) = self.get(field)? else {
-            return Ok(());
-        };
-        let choices = words
-            .iter()
-            .map(|(w, _)| format!("\"{w}\""))
-            .collect::<Vec<_>>()
-            .join(" | ");
-        let rule = format!("must be one of {choices}");
-        let s: String = v
-            .extract()
-            .map_err(|_| type_error(&self.path(field), &rule, &v))?;
-        match words.iter().find(|(w, _)| *w == s) {
-            Some((_, t)) => {
-                *into = *t;
-                Ok(())
+    /// Read `v` into `slot` by the slot's kind; the slot keeps its value on error.
+    fn read(&mut self, slot: FieldMut<'_>, v: &Bound<'_, PyAny>) {
+        match slot {
+            FieldMut::Float(x) => {
+                if let Some(n) = self.number(None, v) {
+                    *x = n;
+                }
             }
-            None => Err(type_error(&self.path(field), &rule, &v)),
+            FieldMut::Axis(x) => {
+                if let Some(a) = self.axes(v) {
+                    *x = a;
+                }
+            }
+            FieldMut::OptionalAxis(x) => {
+                if let Some(a) = self.axes(v) {
+                    *x = Some(a);
+                }
+            }
+            FieldMut::U32(x) => match self.integer(v).map(u32::try_from) {
+                Some(Ok(n)) => *x = n,
+                Some(Err(_)) => self.fail(None, v, "is too large"),
+                None => {}
+            },
+            FieldMut::U64(x) => {
+                if let Some(n) = self.integer(v) {
+                    *x = n;
+                }
+            }
+            FieldMut::Matrix(x) => {
+                if let Some(m) = self.matrix(v) {
+                    *x = m;
+                }
+            }
+            FieldMut::Word(x) => {
+                let words = x.words();
+                let word = v.extract::<String>().ok();
+                if !word.as_deref().is_some_and(|w| x.set(w)) {
+                    let choices: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+                    let hint = hint(word.and_then(|w| closest(&w, words.iter().copied())));
+                    let rule = format!("must be one of {}", choices.join(" | "));
+                    self.fail(None, v, &rule);
+                    if let Some(last) = self.errors.last_mut() {
+                        last.message += &hint;
+                    }
+                }
+            }
         }
     }
 }
 
-/// Build a core `Config` from the nested dict of `gripcore.Config.to_core()`.
-pub fn config_from_dict(cfg: &Bound<'_, PyAny>) -> PyResult<Config> {
-    let cfg = cfg
-        .cast::<PyDict>()
-        .map_err(|_| type_error("config", "must be a dict of sections", cfg))?;
+fn key_of(k: &Bound<'_, PyAny>) -> String {
+    k.extract::<String>()
+        .unwrap_or_else(|_| k.repr().map(|r| r.to_string()).unwrap_or_default())
+}
+
+/// One `[section]` table into its section of `c`.
+fn read_section(
+    c: &mut Config,
+    name: &str,
+    table: &Bound<'_, PyDict>,
+    errors: &mut Vec<Violation>,
+) {
+    let others: Vec<(&'static str, &'static str)> = c
+        .sections()
+        .iter()
+        .flat_map(|s| s.fields().iter().map(|f| (f.name, f.path)))
+        .collect();
+    let Some(section) = c.section_mut(name) else {
+        return;
+    };
+    for (k, v) in table.iter() {
+        let key = key_of(&k);
+        if v.is_none() {
+            continue; // None: the field's default
+        }
+        match section.get_mut(&key) {
+            Some(slot) => Reader {
+                path: format!("{name}.{key}"),
+                errors,
+            }
+            .read(slot, &v),
+            None => errors.push(unknown_key(section, name, &key, &others)),
+        }
+    }
+}
+
+fn unknown_key(
+    section: &dyn Section,
+    name: &str,
+    key: &str,
+    others: &[(&'static str, &'static str)],
+) -> Violation {
+    let path = format!("{name}.{key}");
+    let here: Vec<&str> = section.fields().iter().map(|f| f.name).collect();
+    // The same name but for case here, else the right field in the wrong section, else
+    // the closest spelling here.
+    let local = |f: &str| format!("{name}.{f}");
+    let lower = key.to_lowercase();
+    let suggestion = here
+        .iter()
+        .find(|f| f.to_lowercase() == lower)
+        .map(|f| local(f))
+        .or_else(|| others.iter().find(|(n, _)| *n == key).map(|(_, p)| p.to_string()))
+        .or_else(|| closest(key, here.iter().copied()).map(local));
+    let hint = match suggestion {
+        Some(_) => hint(suggestion),
+        None => format!("; [{name}] has: {}", here.join(", ")),
+    };
+    Violation::bare(
+        &path,
+        "is not a field",
+        format!("unknown key '{path}' in config{hint}"),
+    )
+}
+
+/// The configuration a nested dict describes (missing sections and fields keep their
+/// defaults; a field given wrongly keeps its default too), and every violation of the
+/// dict's shape found on the way.
+fn config_from_dict(cfg: &Bound<'_, PyAny>) -> (Config, Vec<Violation>) {
     let mut c = Config::default();
-
-    let s = Section::of(cfg, "gripper")?;
-    s.vec6("J_G", &mut c.gripper.J_G)?;
-    s.vec6("m", &mut c.gripper.m)?;
-    s.vec6("gamma", &mut c.gripper.gamma)?;
-    s.word(
-        "mass_formula",
-        &[
-            ("reflected", MassFormula::Reflected),
-            ("as-printed", MassFormula::AsPrinted),
-        ],
-        &mut c.gripper.mass_formula,
-    )?;
-
-    let s = Section::of(cfg, "friction")?;
-    s.word(
-        "model",
-        &[
-            ("lugre", FrictionModel::Lugre),
-            ("none", FrictionModel::None),
-        ],
-        &mut c.friction.model,
-    )?;
-    for (name, slot) in [
-        ("sigma0", &mut c.friction.sigma0),
-        ("sigma1", &mut c.friction.sigma1),
-        ("fv", &mut c.friction.fv),
-        ("fc", &mut c.friction.fc),
-        ("fs", &mut c.friction.fs),
-        ("vs", &mut c.friction.vs),
-    ] {
-        s.vec6(name, slot)?;
+    let mut errors = Vec::new();
+    let Ok(dict) = cfg.cast::<PyDict>() else {
+        errors.push(Violation::new(
+            "config",
+            None,
+            cfg,
+            "must be a dict of sections",
+        ));
+        return (c, errors);
+    };
+    for (k, v) in dict.iter() {
+        let name = key_of(&k);
+        if !SECTIONS.contains(&name.as_str()) {
+            let hint = hint(closest(&name, SECTIONS));
+            let message = format!("unknown section '{name}' in config{hint}");
+            errors.push(Violation::bare(&name, "is not a section", message));
+        } else if let Ok(table) = v.cast::<PyDict>() {
+            read_section(&mut c, &name, table, &mut errors);
+        } else if !v.is_none() {
+            errors.push(Violation::new(
+                &name,
+                None,
+                &v,
+                "must be a table (dict) of fields",
+            ));
+        }
     }
-    s.word(
-        "sign",
-        &[
-            ("standard", FrictionSign::Standard),
-            ("as-printed", FrictionSign::AsPrinted),
-        ],
-        &mut c.friction.sign,
-    )?;
+    (c, errors)
+}
 
-    let s = Section::of(cfg, "contact")?;
-    s.vec6("ks", &mut c.contact.ks)?;
-    s.vec6("points", &mut c.contact.points)?;
-    c.reference.end = c.contact.points;
-
-    let s = Section::of(cfg, "reference")?;
-    s.word(
-        "kind",
-        &[
-            ("line", ReferenceKind::Line),
-            ("min_jerk", ReferenceKind::MinJerk),
-        ],
-        &mut c.reference.kind,
-    )?;
-    s.vec6("start", &mut c.reference.start)?;
-    s.vec6("end", &mut c.reference.end)?;
-    s.f64("duration", &mut c.reference.duration)?;
-
-    let s = Section::of(cfg, "force")?;
-    s.vec6("desired", &mut c.force.desired)?;
-    s.word(
-        "gate",
-        &[
-            ("contact", ForceGate::Contact),
-            ("always", ForceGate::Always),
-            ("off", ForceGate::Off),
-        ],
-        &mut c.force.gate,
-    )?;
-
-    let s = Section::of(cfg, "controller")?;
-    let k = &mut c.controller;
-    s.word(
-        "kind",
-        &[
-            ("critic", ControllerKind::Critic),
-            ("pd", ControllerKind::Pd),
-            ("pid", ControllerKind::Pid),
-            ("exact", ControllerKind::Exact),
-        ],
-        &mut k.kind,
-    )?;
-    for (name, slot) in [
-        ("Kv", &mut k.Kv),
-        ("Lambda", &mut k.Lambda),
-        ("Kf", &mut k.Kf),
-        ("Ki", &mut k.Ki),
-        ("Kfi", &mut k.Kfi),
-        ("P", &mut k.P),
-        ("K", &mut k.K),
-    ] {
-        s.vec6(name, slot)?;
+/// A dict, converted and validated by the core: the run's parameters, or every
+/// violation (of the dict's shape first, then of the core's rules).
+pub fn params_from_dict(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+) -> PyResult<Result<Params, Vec<Violation>>> {
+    let (c, mut errors) = config_from_dict(cfg);
+    match c.validate() {
+        Ok(p) if errors.is_empty() => Ok(Ok(p)),
+        Ok(_) => Ok(Err(errors)),
+        Err(core) => {
+            from_core(py, &core, &mut errors)?;
+            Ok(Err(errors))
+        }
     }
-    s.f64("Gamma", &mut k.Gamma)?;
-    s.f64("eps", &mut k.eps)?;
-    s.f64("kappa", &mut k.kappa)?;
-    s.design_matrix("B", &mut k.B)?;
-    s.word(
-        "basis",
-        &[
-            ("identity", Basis::Identity),
-            ("tanh", Basis::Tanh),
-            ("sigmoid", Basis::Sigmoid),
-        ],
-        &mut k.basis,
-    )?;
-    s.word(
-        "z_source",
-        &[
-            ("true", ZSource::True),
-            ("observer", ZSource::Observer),
-            ("zero", ZSource::Zero),
-        ],
-        &mut k.z_source,
-    )?;
-
-    // The observer's nominal friction defaults to the plant's.
-    let o = &mut c.observer;
-    (o.sigma0, o.fc, o.fs, o.vs) = (
-        c.friction.sigma0,
-        c.friction.fc,
-        c.friction.fs,
-        c.friction.vs,
-    );
-    let s = Section::of(cfg, "observer")?;
-    for (name, slot) in [
-        ("sigma0", &mut o.sigma0),
-        ("fc", &mut o.fc),
-        ("fs", &mut o.fs),
-        ("vs", &mut o.vs),
-    ] {
-        s.vec6(name, slot)?;
-    }
-
-    let s = Section::of(cfg, "disturbance")?;
-    s.word(
-        "kind",
-        &[
-            ("none", DisturbanceKind::None),
-            ("constant", DisturbanceKind::Constant),
-            ("sine", DisturbanceKind::Sine),
-            ("noise", DisturbanceKind::Noise),
-        ],
-        &mut c.disturbance.kind,
-    )?;
-    s.vec6("amplitude", &mut c.disturbance.amplitude)?;
-    s.vec6("frequency", &mut c.disturbance.frequency)?;
-
-    let s = Section::of(cfg, "noise")?;
-    s.vec6("position", &mut c.noise.position)?;
-    s.vec6("velocity", &mut c.noise.velocity)?;
-    s.vec6("force", &mut c.noise.force)?;
-
-    let s = Section::of(cfg, "sim")?;
-    s.f64("t_end", &mut c.sim.t_end)?;
-    s.f64("dt", &mut c.sim.dt)?;
-    s.word(
-        "mode",
-        &[("continuous", Mode::Continuous), ("sampled", Mode::Sampled)],
-        &mut c.sim.mode,
-    )?;
-    s.f64("control_rate", &mut c.sim.control_rate)?;
-    s.uint("substeps", &mut c.sim.substeps)?;
-    s.uint("log_every", &mut c.sim.log_every)?;
-    s.uint("seed", &mut c.sim.seed)?;
-    s.word(
-        "switches",
-        &[("locate", Switches::Locate), ("ignore", Switches::Ignore)],
-        &mut c.sim.switches,
-    )?;
-    Ok(c)
 }

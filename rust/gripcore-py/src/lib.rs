@@ -3,27 +3,34 @@
 //! log to numpy without a copy.
 
 mod convert;
+mod errors;
 mod output;
-mod run;
+mod schema;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::Duration;
 
-use gripcore::log::Log;
-use gripcore::Params;
-use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use gripcore::sim::log::Log;
+use gripcore::sim::{Outcome, Params};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-create_exception!(
-    gripcore._core,
-    ConfigError,
-    PyValueError,
-    "An invalid configuration field: names the field, its value and the rule."
-);
+use errors::{config_error, ConfigError, Violation};
+
+/// A finished (or stopped) run: its log and how it ended.
+pub struct Run {
+    pub log: Log,
+    pub outcome: Outcome,
+}
+
+/// Run validated parameters into their preallocated log, with no Python object in sight
+/// (so it runs with the GIL released and on rayon's threads).
+fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
+    let outcome = gripcore::sim::run(params, &mut log, keep_going);
+    Run { log, outcome }
+}
 
 /// A validated run: parameters, the warnings they deserve, and its preallocated log.
 struct Prepared {
@@ -32,20 +39,27 @@ struct Prepared {
     log: Log,
 }
 
-/// Validate a config dict into core parameters and allocate the run's log.
-fn prepare(cfg: &Bound<'_, PyAny>) -> PyResult<Prepared> {
-    let config = convert::config_from_dict(cfg)?;
-    let params = Params::new(config).map_err(|e| ConfigError::new_err(e.to_string()))?;
-    let warnings = gripcore::warnings::warnings(&params)
+/// Validate a config dict into core parameters and allocate the run's log; every
+/// violation is reported, prefixed by `prefix` (`configs[3]: `).
+fn prepare(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Prepared> {
+    let params = convert::params_from_dict(py, cfg)?
+        .map_err(|violations| config_error(py, &violations, prefix))?;
+    let warnings = gripcore::sim::warnings::warnings(&params)
         .map(|w| w.to_string())
         .collect();
     let n = params.sim().log_len();
     let log = Log::try_with_capacity(n).map_err(|_| {
-        ConfigError::new_err(format!(
-            "sim.log_every is too small for this run: its log of {n} samples would need {:.3} GB, \
-             more than can be allocated; raise sim.log_every or shorten sim.t_end",
+        let rule = format!(
+            "is too small for this run: its log of {n} samples would need {:.3} GB, more than \
+             can be allocated; raise sim.log_every or shorten sim.t_end",
             Log::bytes_for(n) / 1e9
-        ))
+        );
+        let message = format!("sim.log_every {rule}");
+        config_error(
+            py,
+            &[Violation::bare("sim.log_every", &rule, message)],
+            prefix,
+        )
     })?;
     Ok(Prepared {
         params,
@@ -61,10 +75,10 @@ fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py
         params,
         warnings,
         log,
-    } = prepare(cfg)?;
+    } = prepare(py, cfg, "")?;
     let mut interrupt: Option<PyErr> = None;
     let run = py.detach(|| {
-        run::run(&params, log, || {
+        run(&params, log, || {
             match Python::attach(|py| py.check_signals()) {
                 Ok(()) => true,
                 Err(e) => {
@@ -91,15 +105,7 @@ fn simulate_many<'py>(
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let mut all = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
-        let prepared = prepare(c).map_err(|e| {
-            let msg = e.value(py).to_string();
-            if e.is_instance_of::<ConfigError>(py) {
-                ConfigError::new_err(format!("configs[{i}]: {msg}"))
-            } else {
-                e
-            }
-        })?;
-        all.push(prepared);
+        all.push(prepare(py, c, &format!("configs[{i}]: "))?);
     }
     if threads == Some(0) {
         return Err(ConfigError::new_err("threads must be >= 1 or None, got 0"));
@@ -124,7 +130,7 @@ fn simulate_many<'py>(
                                  log,
                              }| {
                                 (
-                                    run::run(&params, log, || !stop.load(Ordering::Relaxed)),
+                                    run(&params, log, || !stop.load(Ordering::Relaxed)),
                                     warnings,
                                 )
                             },
@@ -157,12 +163,24 @@ fn simulate_many<'py>(
         .collect()
 }
 
+/// Check a config dict against every rule of the core's schema; raises `ConfigError`
+/// listing every violation.
+#[pyfunction]
+fn validate(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<()> {
+    convert::params_from_dict(py, cfg)?
+        .map(|_| ())
+        .map_err(|violations| config_error(py, &violations, ""))
+}
+
 /// The native module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
+    m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

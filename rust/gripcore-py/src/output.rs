@@ -1,13 +1,13 @@
 //! Core results -> Python: numpy arrays handed over without a copy, metrics, divergence.
 
-use gripcore::metrics::Metrics;
+use gripcore::sim::metrics::Metrics;
 use gripcore::Vector6;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::run::Run;
+use crate::Run;
 
 fn vec6<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())

@@ -2,35 +2,133 @@
 
 use core::fmt;
 
-/// A parameter broke a rule. Carries the dotted field path (`friction.sigma0`), the axis
-/// when the field is per-axis, the offending value and the rule.
+/// Where in a field a value broke its rule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Index {
+    /// An axis (0..6) of a per-axis field.
+    Axis(usize),
+    /// An entry (row, column) of a matrix.
+    Entry(usize, usize),
+}
+
+/// A parameter broke a rule. Carries the dotted field path (`friction.sigma0`), where in
+/// the field, the offending value and the rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConfigError {
     /// Dotted field path, as in the TOML layout: `section.field`.
     pub field: &'static str,
-    /// Index of the axis (0..6) for per-axis fields, or of the element for matrices.
-    pub index: Option<usize>,
+    /// The axis of a per-axis field, or the entry of a matrix.
+    pub index: Option<Index>,
     /// The value that broke the rule.
     pub value: f64,
     /// The rule, phrased to follow the field: `"must be > 0"`.
     pub rule: &'static str,
 }
 
+impl fmt::Display for Index {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Index::Axis(i) => {
+                let axis = crate::AXIS_NAMES.get(i).copied().unwrap_or("?");
+                write!(f, "[{i}] ({axis})")
+            }
+            Index::Entry(i, j) => write!(f, "[{i}][{j}]"),
+        }
+    }
+}
+
 impl fmt::Display for ConfigError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.index {
-            Some(i) => write!(
-                f,
-                "{}[{}] {}, got {:?}",
-                self.field, i, self.rule, self.value
-            ),
-            None => write!(f, "{} {}, got {:?}", self.field, self.rule, self.value),
+        write!(f, "{}", self.field)?;
+        if let Some(index) = self.index {
+            write!(f, "{index}")?;
         }
+        write!(f, " {}, got {:?}", self.rule, self.value)
     }
 }
 
 #[cfg(feature = "std")]
 impl std::error::Error for ConfigError {}
+
+/// Every rule a configuration broke: the first [`ConfigErrors::CAPACITY`] kept in order,
+/// and how many there were. Fixed size: validation needs no heap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConfigErrors {
+    kept: [Option<ConfigError>; ConfigErrors::CAPACITY],
+    count: usize,
+}
+
+impl ConfigErrors {
+    /// Most violations kept (the count goes on past it).
+    pub const CAPACITY: usize = 32;
+
+    /// None yet.
+    pub const fn new() -> Self {
+        ConfigErrors {
+            kept: [None; Self::CAPACITY],
+            count: 0,
+        }
+    }
+
+    /// Record one more.
+    pub fn push(&mut self, e: ConfigError) {
+        if let Some(slot) = self.kept.get_mut(self.count) {
+            *slot = Some(e);
+        }
+        self.count += 1;
+    }
+
+    /// How many rules were broken.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Whether none was.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The kept violations, in the order found (TOML order).
+    pub fn iter(&self) -> impl Iterator<Item = &ConfigError> {
+        self.kept.iter().flatten()
+    }
+
+    /// The first violation.
+    pub fn first(&self) -> Option<&ConfigError> {
+        self.iter().next()
+    }
+}
+
+impl Default for ConfigErrors {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl fmt::Display for ConfigErrors {
+    /// One violation as itself; several as `"N errors: a; b; ...; and k more"` (at most
+    /// five listed).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        const LISTED: usize = 5;
+        if self.count > 1 {
+            write!(f, "{} errors: ", self.count)?;
+        }
+        for (i, e) in self.iter().take(LISTED).enumerate() {
+            let sep = if i == 0 { "" } else { "; " };
+            write!(f, "{sep}{e}")?;
+        }
+        if self.count > LISTED {
+            write!(f, "; and {} more", self.count - LISTED)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ConfigErrors {}
+
+/// A position beyond this (m) is physically absurd for a gripper: the run has diverged.
+pub const POSITION_BOUND: f64 = 1e3;
 
 /// Which part of the state stopped being finite (or left its physical bound).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,7 +166,7 @@ impl Quantity {
 pub enum Reason {
     /// NaN or infinite.
     NotFinite,
-    /// Finite, but a position beyond [`crate::closed_loop::POSITION_BOUND`].
+    /// Finite, but a position beyond [`POSITION_BOUND`].
     OutOfBounds,
 }
 
@@ -98,7 +196,7 @@ impl fmt::Display for Divergence {
         )?;
         match self.reason {
             Reason::NotFinite => write!(f, "is not finite"),
-            Reason::OutOfBounds => write!(f, "is beyond {} m", crate::closed_loop::POSITION_BOUND),
+            Reason::OutOfBounds => write!(f, "is beyond {} m", POSITION_BOUND),
         }
     }
 }

@@ -13,16 +13,16 @@
 //!
 //! ```
 //! use gripcore::control::ControllerKind;
-//! use gripcore::params::{Config, Params};
-//! use gripcore::closed_loop::ClosedLoop;
+//! use gripcore::{Config, Params};
+//! use gripcore::sim::ClosedLoop;
 //! use gripcore::control::pd::Pd;
 //!
 //! let mut cfg = Config::default();
 //! cfg.controller.kind = ControllerKind::Pd;
 //! cfg.sim.t_end = 1.0;
-//! let params = Params::new(cfg).unwrap();
-//! let mut sim = ClosedLoop::new(&params, Pd::new(&params));
-//! let mut sink = gripcore::log::NullSink;
+//! let params = cfg.validate().unwrap();
+//! let mut sim = ClosedLoop::new(&params, params.controller().pd());
+//! let mut sink = gripcore::sim::log::NullSink;
 //! let outcome = sim.run(&mut sink, || true);
 //! assert!(outcome.divergence.is_none());
 //! assert!(outcome.metrics.max_tracking_error < 0.05);
@@ -44,15 +44,15 @@
 //! use gripcore::control::critic::{Critic, ZSource};
 //! use gripcore::control::sampled::SampledController;
 //! use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
-//! use gripcore::params::{Config, Params};
+//! use gripcore::{Config, Params};
 //! use gripcore::Vec6;
 //!
 //! let mut cfg = Config::default();
 //! cfg.controller.kind = ControllerKind::Critic;
-//! let params = Params::new(cfg).expect("validated once, before the loop");
+//! let params = cfg.validate().expect("validated once, before the loop");
 //!
 //! // Built once; 1520 bytes on the stack in f32, 3024 in f64. Then it cannot fail.
-//! let critic = Critic::embedded(&params); // z from its LuGre observer
+//! let critic = params.controller().critic().embedded(); // z from its LuGre observer
 //! assert_eq!(critic.params.z_source, ZSource::Observer);
 //! let mut controller = SampledController::new(critic.cast::<f32>(), 1e-3);
 //!
@@ -77,19 +77,12 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 
-pub mod closed_loop;
-pub mod contact;
+pub mod config;
 pub mod control;
-pub mod disturbance;
 pub mod error;
-pub mod friction;
 pub mod integrate;
-pub mod log;
-pub mod metrics;
-pub mod params;
 pub mod plant;
-pub mod reference;
-pub mod warnings;
+pub mod sim;
 
 /// A per-axis quantity: one value for each of the six axes `x1, y1, x2, y2, x3, y3`.
 pub type Vector6 = nalgebra::SVector<f64, 6>;
@@ -139,6 +132,6 @@ pub const AXES: usize = 6;
 /// The axes' names, in state order.
 pub const AXIS_NAMES: [&str; AXES] = ["x1", "y1", "x2", "y2", "x3", "y3"];
 
-pub use closed_loop::ClosedLoop;
-pub use error::{ConfigError, Divergence};
-pub use params::{Config, Params};
+pub use config::Config;
+pub use error::{ConfigError, ConfigErrors, Divergence};
+pub use sim::{ClosedLoop, Params};

@@ -1,12 +1,11 @@
 //! The adaptive critic controller in closed loop: boundedness (Theorem 3.1, numerically).
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)] // test helpers: known-valid configs, logs they just filled
 
-use gripcore::closed_loop::ClosedLoop;
-use gripcore::control::critic::Critic;
-use gripcore::disturbance::DisturbanceKind;
-use gripcore::log::Log;
-use gripcore::params::Config;
-use gripcore::{Params, Vector6};
+use gripcore::sim::disturbance::DisturbanceKind;
+use gripcore::sim::log::Log;
+use gripcore::sim::ClosedLoop;
+use gripcore::Config;
+use gripcore::Vector6;
 
 /// Over 60 s with a sinusoidal disturbance, |r| and |W| stay bounded: the second half
 /// of the run is no larger than the first (uniform ultimate boundedness, checked).
@@ -19,9 +18,9 @@ fn filtered_error_and_weights_stay_bounded_under_a_sine_disturbance() {
     cfg.disturbance.frequency = Vector6::repeat(0.5);
     cfg.sim.t_end = 60.0;
     cfg.sim.log_every = 10;
-    let p = Params::new(cfg).unwrap();
+    let p = cfg.validate().unwrap();
     let mut log = Log::with_capacity(p.sim().log_len());
-    let out = ClosedLoop::new(&p, Critic::new(&p)).run(&mut log, || true);
+    let out = ClosedLoop::new(&p, p.controller().critic()).run(&mut log, || true);
     assert!(out.divergence.is_none());
     let n = log.len();
     let r_norm = |k: usize| {

@@ -2,15 +2,15 @@
 //! step, the controller's size, and an f32 build that tracks the f64 one.
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)] // test helpers: known-valid configs, logs they just filled
 
-use gripcore::closed_loop::{ClosedLoop, Mode};
-use gripcore::control::critic::{Critic, CriticState, ZSource};
+use gripcore::control::critic::{CriticState, ZSource};
 use gripcore::control::sampled::SampledController;
 use gripcore::control::scalar::InScalar;
 use gripcore::control::{Controller, ControllerKind, Measurement, Setpoint, Truth};
 use gripcore::integrate::rk4;
-use gripcore::log::{Log, NullSink};
-use gripcore::params::Config;
 use gripcore::plant::PlantState;
+use gripcore::sim::log::{Log, NullSink};
+use gripcore::sim::{ClosedLoop, Mode};
+use gripcore::Config;
 use gripcore::{Params, Vector6};
 
 fn case2(mode: Mode) -> Params {
@@ -18,7 +18,7 @@ fn case2(mode: Mode) -> Params {
     c.controller.kind = ControllerKind::Critic;
     c.controller.z_source = ZSource::Observer; // firmware has no true z
     c.sim.mode = mode;
-    Params::new(c).unwrap()
+    c.validate().unwrap()
 }
 
 /// 100,000 control updates and plant steps allocate nothing.
@@ -26,7 +26,7 @@ fn case2(mode: Mode) -> Params {
 fn control_updates_and_plant_steps_do_not_allocate() {
     let p = case2(Mode::Sampled);
     let plant = *p.plant();
-    let mut ctrl = SampledController::new(Critic::new(&p), 1e-3);
+    let mut ctrl = SampledController::new(p.controller().critic(), 1e-3);
     let mut x = PlantState::at_rest(p.reference().start);
     let info = allocation_counter::measure(|| {
         for k in 0..100_000u32 {
@@ -56,7 +56,7 @@ fn control_updates_and_plant_steps_do_not_allocate() {
 fn a_closed_loop_run_does_not_allocate() {
     for mode in [Mode::Continuous, Mode::Sampled] {
         let p = case2(mode);
-        let mut sim = ClosedLoop::new(&p, Critic::new(&p));
+        let mut sim = ClosedLoop::new(&p, p.controller().critic());
         let info = allocation_counter::measure(|| {
             let out = sim.run(&mut NullSink, || true);
             assert!(out.divergence.is_none());
@@ -69,8 +69,8 @@ fn a_closed_loop_run_does_not_allocate() {
 #[test]
 fn sizes_in_memory() {
     let p = case2(Mode::Sampled);
-    let c64 = SampledController::new(Critic::new(&p), 1e-3);
-    let c32 = SampledController::new(Critic::new(&p).cast::<f32>(), 1e-3);
+    let c64 = SampledController::new(p.controller().critic(), 1e-3);
+    let c32 = SampledController::new(p.controller().critic().cast::<f32>(), 1e-3);
     let s64 = core::mem::size_of_val(&c64);
     let s32 = core::mem::size_of_val(&c32);
     println!(
@@ -104,8 +104,8 @@ fn final_log<C: Controller>(p: &Params, c: C) -> Log {
 #[test]
 fn f32_critic_tracks_the_f64_critic() {
     let p = case2(Mode::Sampled);
-    let a = final_log(&p, Critic::new(&p));
-    let b = final_log(&p, InScalar::new(Critic::new(&p).cast::<f32>()));
+    let a = final_log(&p, p.controller().critic());
+    let b = final_log(&p, InScalar::new(p.controller().critic().cast::<f32>()));
     let dq =
         a.q.iter()
             .zip(&b.q)

@@ -21,21 +21,20 @@
     missing_docs
 )]
 
-use gripcore::closed_loop::{ClosedLoop, Mode, Outcome};
-use gripcore::control::critic::{Basis, Critic, CriticState, Weights, ZSource};
-use gripcore::control::exact::Exact;
-use gripcore::control::pd::Pd;
-use gripcore::control::pid::Pid;
+use gripcore::control::critic::{Basis, CriticState, Weights, ZSource};
+use gripcore::control::Desired;
 use gripcore::control::{
     Command, Controller, ControllerKind, ForceGate, Measurement, Setpoint, Truth,
 };
-use gripcore::disturbance::DisturbanceKind;
-use gripcore::friction::FrictionSign;
-use gripcore::log::Log;
-use gripcore::params::{Config, FrictionModel};
+use gripcore::plant::friction::FrictionSign;
+use gripcore::plant::FrictionModel;
 use gripcore::plant::MassFormula;
-use gripcore::reference::{Desired, ReferenceKind};
-use gripcore::{ConfigError, Params, Real, Vec6, Vector6};
+use gripcore::sim::disturbance::DisturbanceKind;
+use gripcore::sim::log::Log;
+use gripcore::sim::reference::ReferenceKind;
+use gripcore::sim::{Mode, Outcome};
+use gripcore::Config;
+use gripcore::{ConfigError, ConfigErrors, Params, Real, Vec6, Vector6};
 use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
@@ -139,6 +138,7 @@ fn set(c: &mut Config, id: usize, at: Option<usize>, x: f64) {
         Some(i) => v[i % 6] = x,
         None => *v = Vector6::repeat(x),
     };
+    let optional = |v: &mut Option<Vector6>| vector(v.get_or_insert(Vector6::zeros()));
     match id {
         0 => vector(&mut c.gripper.J_G),
         1 => vector(&mut c.gripper.m),
@@ -152,7 +152,7 @@ fn set(c: &mut Config, id: usize, at: Option<usize>, x: f64) {
         9 => vector(&mut c.contact.ks),
         10 => vector(&mut c.contact.points),
         11 => vector(&mut c.reference.start),
-        12 => vector(&mut c.reference.end),
+        12 => optional(&mut c.reference.end),
         13 => c.reference.duration = x,
         14 => vector(&mut c.force.desired),
         15 => vector(&mut c.controller.Kv),
@@ -169,10 +169,10 @@ fn set(c: &mut Config, id: usize, at: Option<usize>, x: f64) {
         23 => vector(&mut c.controller.K),
         24 => c.controller.eps = x,
         25 => c.controller.kappa = x,
-        26 => vector(&mut c.observer.sigma0),
-        27 => vector(&mut c.observer.fc),
-        28 => vector(&mut c.observer.fs),
-        29 => vector(&mut c.observer.vs),
+        26 => optional(&mut c.observer.sigma0),
+        27 => optional(&mut c.observer.fc),
+        28 => optional(&mut c.observer.fs),
+        29 => optional(&mut c.observer.vs),
         30 => vector(&mut c.disturbance.amplitude),
         31 => vector(&mut c.disturbance.frequency),
         32 => vector(&mut c.noise.position),
@@ -348,7 +348,7 @@ fn check_error(e: &ConfigError) -> Result<(), TestCaseError> {
     );
     if let Some(i) = e.index {
         prop_assert!(
-            text.contains(&format!("{}[{}]", e.field, i)),
+            text.contains(&format!("{}{}", e.field, i)),
             "{text:?}: no index {i}"
         );
     }
@@ -364,19 +364,25 @@ fn check_error(e: &ConfigError) -> Result<(), TestCaseError> {
 /// Error fields that are not a single `section.field` (none: every error names its field).
 const KNOWN_UNDOTTED: [&str; 0] = [];
 
-fn run_with<C: Controller>(p: &Params, c: C) -> (Outcome, Log) {
-    let mut log = Log::with_capacity(p.sim().log_len());
-    let out = ClosedLoop::new(p, c).run(&mut log, || true);
-    (out, log)
+/// Every violation is well formed, there is at least one, and the message lists the first.
+fn check_errors(errors: &ConfigErrors) -> Result<(), TestCaseError> {
+    prop_assert!(errors.count() >= 1);
+    prop_assert_eq!(
+        errors.iter().count(),
+        errors.count().min(ConfigErrors::CAPACITY)
+    );
+    for e in errors.iter() {
+        check_error(e)?;
+    }
+    let first = errors.first().map(|e| e.to_string()).unwrap_or_default();
+    prop_assert!(errors.to_string().contains(&first));
+    Ok(())
 }
 
 fn run(p: &Params) -> (Outcome, Log) {
-    match p.controller().kind {
-        ControllerKind::Pd => run_with(p, Pd::new(p)),
-        ControllerKind::Pid => run_with(p, Pid::new(p)),
-        ControllerKind::Exact => run_with(p, Exact::new(p)),
-        ControllerKind::Critic => run_with(p, Critic::new(p)),
-    }
+    let mut log = Log::with_capacity(p.sim().log_len());
+    let out = gripcore::sim::run(p, &mut log, || true);
+    (out, log)
 }
 
 fn log_columns(log: &Log) -> Vec<(&'static str, &Vec<f64>)> {
@@ -444,8 +450,8 @@ fn check_metrics(out: &Outcome) -> Result<(), TestCaseError> {
 
 /// Validate; on Ok run (if short enough). `None` for a refused or too long config.
 fn validate_and_run(case: &Case) -> Result<Option<(Params, Outcome, Log)>, TestCaseError> {
-    let p = match Params::new(config_of(case)) {
-        Err(e) => return check_error(&e).map(|()| None),
+    let p = match config_of(case).validate() {
+        Err(errors) => return check_errors(&errors).map(|()| None),
         Ok(p) => p,
     };
     let sim = *p.sim();
@@ -455,7 +461,7 @@ fn validate_and_run(case: &Case) -> Result<Option<(Params, Outcome, Log)>, TestC
         return Ok(None); // valid but too long for a fuzz case
     }
     // The warnings of an accepted config can be computed and shown.
-    for w in gripcore::warnings::warnings(&p) {
+    for w in gripcore::sim::warnings::warnings(&p) {
         prop_assert!(!w.to_string().is_empty());
     }
     let (out, log) = run(&p);
@@ -604,7 +610,7 @@ fn params_for(kind: ControllerKind, v: &Variant) -> Params {
     c.controller.z_source = v.z_source;
     c.controller.eps = v.eps;
     c.force.gate = v.gate;
-    Params::new(c).expect("default parameters are valid")
+    c.validate().expect("default parameters are valid")
 }
 
 fn finite_command<T: Real>(c: &Command<T>) -> Option<&'static str> {
@@ -659,12 +665,17 @@ fn evaluate_all<T: Real>(i: &Inputs, v: &Variant) -> Vec<String> {
         }
     };
     let p = params_for(ControllerKind::Pd, v);
-    let (cmd, ()) = Pd::new(&p).cast::<T>().evaluate(&(), &m, &truth, &s);
+    let (cmd, ()) = p
+        .controller()
+        .pd()
+        .cast::<T>()
+        .evaluate(&(), &m, &truth, &s);
     note("pd", &cmd, true);
 
     let p = params_for(ControllerKind::Pid, v);
     let (cmd, (dr, dle)) =
-        Pid::new(&p)
+        p.controller()
+            .pid()
             .cast::<T>()
             .evaluate(&(c(&i.int_r), c(&i.int_le)), &m, &truth, &s);
     note(
@@ -674,7 +685,11 @@ fn evaluate_all<T: Real>(i: &Inputs, v: &Variant) -> Vec<String> {
     );
 
     let p = params_for(ControllerKind::Exact, v);
-    let (cmd, ()) = Exact::new(&p).cast::<T>().evaluate(&(), &m, &truth, &s);
+    let (cmd, ()) = p
+        .controller()
+        .exact()
+        .cast::<T>()
+        .evaluate(&(), &m, &truth, &s);
     note("exact", &cmd, true);
 
     let p = params_for(ControllerKind::Critic, v);
@@ -683,7 +698,11 @@ fn evaluate_all<T: Real>(i: &Inputs, v: &Variant) -> Vec<String> {
         rho: c(&i.rho),
         z_hat: c(&i.z_hat),
     };
-    let (cmd, d) = Critic::new(&p).cast::<T>().evaluate(&x, &m, &truth, &s);
+    let (cmd, d) = p
+        .controller()
+        .critic()
+        .cast::<T>()
+        .evaluate(&x, &m, &truth, &s);
     let state_ok =
         d.w.iter()
             .chain(d.rho.iter())
@@ -734,9 +753,18 @@ fn short(mut c: Config) -> Config {
 fn mass_overflow_error_names_a_config_field() {
     let mut c = Config::default();
     c.gripper.gamma = Vector6::repeat(1e-300);
-    let e = Params::new(c).expect_err("the mass overflows");
-    assert_eq!(e.field, "gripper.gamma");
-    assert!(e.to_string().starts_with("gripper.gamma[0] "), "{e}");
+    let errors = c.validate().expect_err("the mass overflows");
+    assert_eq!(errors.count(), 6, "{errors}");
+    assert!(
+        errors.iter().all(|e| e.field == "gripper.gamma"),
+        "{errors}"
+    );
+    assert!(
+        errors
+            .to_string()
+            .starts_with("6 errors: gripper.gamma[0] (x1) "),
+        "{errors}"
+    );
 }
 
 /// min-jerk's acceleration goes as 1 / duration^2: a duration below 1e-6 s is refused.
@@ -745,8 +773,8 @@ fn a_vanishing_reference_duration_is_refused() {
     let mut c = short(Config::default());
     c.reference.kind = ReferenceKind::MinJerk;
     c.reference.duration = 1e-300;
-    let e = Params::new(c).expect_err("refused");
-    assert_eq!(e.field, "reference.duration");
+    let errors = c.validate().expect_err("refused");
+    assert_eq!(errors.first().map(|e| e.field), Some("reference.duration"));
 }
 
 /// A shut force gate gives 0 even for an infinite force term, and a non-finite command
@@ -755,12 +783,12 @@ fn a_vanishing_reference_duration_is_refused() {
 fn no_non_finite_value_reaches_the_log() {
     let mut c = short(Config::default());
     c.force.desired = Vector6::repeat(1e308);
-    let (_, log) = run(&Params::new(c).expect("accepted"));
+    let (_, log) = run(&c.validate().expect("accepted"));
     assert!(first_non_finite_in_log(&log).is_none());
     let mut c = short(Config::default());
     c.controller.kind = gripcore::control::ControllerKind::Critic;
     c.controller.P = Vector6::repeat(1e300);
-    let (out, log) = run(&Params::new(c).expect("accepted"));
+    let (out, log) = run(&c.validate().expect("accepted"));
     assert!(first_non_finite_in_log(&log).is_none(), "{out:?}");
 }
 
@@ -769,7 +797,7 @@ fn no_non_finite_value_reaches_the_log() {
 fn rms_metrics_do_not_overflow_for_a_huge_but_valid_mass() {
     let mut c = short(Config::default());
     c.gripper.m = Vector6::repeat(1e300);
-    let (out, log) = run(&Params::new(c).expect("accepted"));
+    let (out, log) = run(&c.validate().expect("accepted"));
     assert!(out.divergence.is_none());
     assert!(first_non_finite_in_log(&log).is_none());
     assert!(

@@ -1,14 +1,11 @@
 //! Closed-loop physics against closed-form solutions and convergence orders.
 #![allow(clippy::indexing_slicing, clippy::unwrap_used)] // test helpers: known-valid configs, logs they just filled
 
-use gripcore::closed_loop::{ClosedLoop, Mode};
-use gripcore::control::critic::Critic;
-use gripcore::control::exact::Exact;
-use gripcore::control::pd::Pd;
-use gripcore::control::pid::Pid;
 use gripcore::control::{Controller, ControllerKind, ForceGate};
-use gripcore::log::Log;
-use gripcore::params::{Config, FrictionModel};
+use gripcore::plant::FrictionModel;
+use gripcore::sim::log::Log;
+use gripcore::sim::{ClosedLoop, Mode};
+use gripcore::Config;
 use gripcore::{Params, Vector6};
 
 fn run<C: Controller>(p: &Params, c: C) -> Log {
@@ -32,8 +29,8 @@ fn pd_without_friction_or_contact_matches_closed_form() {
     cfg.contact.ks = Vector6::zeros();
     cfg.sim.t_end = 8.0; // inside the 10 s ramp
     cfg.sim.log_every = 1;
-    let p = Params::new(cfg).unwrap();
-    let log = run(&p, Pd::new(&p));
+    let p = cfg.validate().unwrap();
+    let log = run(&p, p.controller().pd());
     let m = p.plant().mass[0];
     let (kv, lam) = (20.0, 5.0);
     let wn = (kv * lam / m).sqrt();
@@ -63,8 +60,8 @@ fn exact_controller_makes_r_decay_exponentially() {
     cfg.controller.kind = ControllerKind::Exact;
     cfg.sim.t_end = 9.0; // before contact
     cfg.sim.log_every = 50;
-    let p = Params::new(cfg).unwrap();
-    let log = run(&p, Exact::new(&p));
+    let p = cfg.validate().unwrap();
+    let log = run(&p, p.controller().exact());
     let m = p.plant().mass[0];
     for k in 0..log.len() {
         let t = log.t[k];
@@ -98,10 +95,10 @@ fn sampled_mode_converges_to_continuous() {
         cfg.controller.kind = kind;
         cfg.sim.t_end = 9.0; // before contact: the switching at contact is not smooth
         cfg.sim.dt = 1e-4;
-        let p = Params::new(cfg).unwrap();
+        let p = cfg.validate().unwrap();
         let reference = match kind {
-            ControllerKind::Pid => final_q(&p, Pid::new(&p)),
-            _ => final_q(&p, Critic::new(&p)),
+            ControllerKind::Pid => final_q(&p, p.controller().pid()),
+            _ => final_q(&p, p.controller().critic()),
         };
         let mut devs = Vec::new();
         for rate in [100.0, 1000.0, 10000.0] {
@@ -109,10 +106,10 @@ fn sampled_mode_converges_to_continuous() {
             c.sim.mode = Mode::Sampled;
             c.sim.control_rate = rate;
             c.sim.substeps = 4;
-            let p = Params::new(c).unwrap();
+            let p = c.validate().unwrap();
             let q = match kind {
-                ControllerKind::Pid => final_q(&p, Pid::new(&p)),
-                _ => final_q(&p, Critic::new(&p)),
+                ControllerKind::Pid => final_q(&p, p.controller().pid()),
+                _ => final_q(&p, p.controller().critic()),
             };
             devs.push((q - reference).amax());
         }
@@ -135,13 +132,13 @@ fn force_gate_always_pushes_before_contact() {
     cfg.force.gate = ForceGate::Always;
     cfg.sim.t_end = 0.5;
     cfg.sim.log_every = 1;
-    let p = Params::new(cfg).unwrap();
-    let log = run(&p, Pd::new(&p));
+    let p = cfg.validate().unwrap();
+    let log = run(&p, p.controller().pd());
     let f = row(&log.tau_force, 0);
     assert!((f - Vector6::repeat(0.5 + 64.0 * 0.5)).amax() < 1e-12);
     cfg.force.gate = ForceGate::Contact;
-    let p = Params::new(cfg).unwrap();
-    let log = run(&p, Pd::new(&p));
+    let p = cfg.validate().unwrap();
+    let log = run(&p, p.controller().pd());
     assert_eq!(row(&log.tau_force, 0), Vector6::zeros());
 }
 
@@ -152,8 +149,8 @@ fn log_layout_and_torque_breakdown() {
     cfg.controller.kind = ControllerKind::Critic;
     cfg.sim.t_end = 1.0;
     cfg.sim.log_every = 7;
-    let p = Params::new(cfg).unwrap();
-    let log = run(&p, Critic::new(&p));
+    let p = cfg.validate().unwrap();
+    let log = run(&p, p.controller().critic());
     assert_eq!(log.len(), 1000 / 7 + 1);
     assert_eq!(log.t[1], 7e-3);
     for k in 0..log.len() {
@@ -171,8 +168,8 @@ fn deviation_at_1ms(cfg: Config, dt: f64, reference: &Log) -> f64 {
     let mut c = cfg;
     c.sim.dt = dt;
     c.sim.log_every = (1e-3 / dt).round() as u32;
-    let p = Params::new(c).unwrap();
-    let log = run(&p, Pd::new(&p));
+    let p = c.validate().unwrap();
+    let log = run(&p, p.controller().pd());
     assert_eq!(log.len(), reference.len());
     log.q
         .iter()
@@ -186,15 +183,15 @@ fn deviation_at_1ms(cfg: Config, dt: f64, reference: &Log) -> f64 {
 /// about 16. Plain RK4 across the switches is first order.
 #[test]
 fn located_switches_keep_rk4_fourth_order_across_contact() {
-    use gripcore::closed_loop::Switches;
+    use gripcore::sim::Switches;
     let mut cfg = Config::default();
     cfg.controller.kind = ControllerKind::Pd;
     cfg.sim.t_end = 12.0; // contact at about 9.84 s, path end at 10 s, 2 s in contact
     let mut fine = cfg;
     fine.sim.dt = 1e-5;
     fine.sim.log_every = 100;
-    let p = Params::new(fine).unwrap();
-    let reference = run(&p, Pd::new(&p));
+    let p = fine.validate().unwrap();
+    let reference = run(&p, p.controller().pd());
     let errs: Vec<f64> = [1e-3, 5e-4, 2.5e-4]
         .iter()
         .map(|&dt| deviation_at_1ms(cfg, dt, &reference))

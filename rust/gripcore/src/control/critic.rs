@@ -15,7 +15,6 @@
 use super::observer::LugreObserver;
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::integrate::State;
-use crate::params::Params;
 use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
 
@@ -172,24 +171,12 @@ pub struct Critic<T: Real = f64> {
     pub params: CriticParams<T>,
 }
 
-impl Critic {
-    /// For firmware: as [`Critic::new`], but `z` always from the LuGre observer, whatever
+impl<T: Real> Critic<T> {
+    /// For firmware: the same critic with `z` always from its LuGre observer, whatever
     /// `controller.z_source` says, since no sensor measures it (erratum E8).
-    pub fn embedded(p: &Params) -> Self {
-        let mut c = Critic::new(p);
-        c.params.z_source = ZSource::Observer;
-        c
-    }
-
-    /// From validated parameters.
-    pub fn new(p: &Params) -> Self {
-        let c = p.controller();
-        Critic {
-            gains: c.gains,
-            inv_mass: p.plant().inv_mass,
-            force: p.force_loop(),
-            params: c.critic,
-        }
+    pub fn embedded(mut self) -> Self {
+        self.params.z_source = ZSource::Observer;
+        self
     }
 }
 
@@ -291,9 +278,9 @@ impl<T: Real> Controller<T> for Critic<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::pd::Pd;
-    use crate::params::Config;
-    use crate::reference::Desired;
+
+    use crate::control::Desired;
+    use crate::Config;
     use crate::Vector6;
 
     /// With Gamma = 0, P = 0 and K = 0 the critic is the PD controller (3.49).
@@ -302,8 +289,8 @@ mod tests {
         let mut cfg = Config::default();
         (cfg.controller.Gamma, cfg.controller.P, cfg.controller.K) =
             (0.0, Vector6::zeros(), Vector6::zeros());
-        let p = Params::new(cfg).unwrap();
-        let (critic, pd) = (Critic::new(&p), Pd::new(&p));
+        let p = cfg.validate().unwrap();
+        let (critic, pd) = (p.controller().critic(), p.controller().pd());
         let x = critic.initial_state();
         for k in 0..50 {
             let a = k as f64 * 0.37;
@@ -340,8 +327,8 @@ mod tests {
     fn robust_term_with_and_without_boundary_layer() {
         let mut cfg = Config::default();
         cfg.controller.eps = 0.0;
-        let p = Params::new(cfg).unwrap();
-        let c = Critic::new(&p);
+        let p = cfg.validate().unwrap();
+        let c = p.controller().critic();
         assert_eq!(c.robust(&Vector6::zeros()), Vector6::zeros());
         let s = Vector6::new(3.0, 4.0, 0.0, 0.0, 0.0, 0.0);
         let v = c.robust(&s);

@@ -4,7 +4,6 @@
 use super::{
     f_of_h, recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth,
 };
-use crate::params::Params;
 use crate::{Real, Vec6};
 
 /// Computed-torque controller with the plant's own masses and friction.
@@ -16,17 +15,6 @@ pub struct Exact<T: Real = f64> {
     pub mass: Vec6<T>,
     /// The force loop.
     pub force: ForceLoop<T>,
-}
-
-impl Exact {
-    /// From validated parameters.
-    pub fn new(p: &Params) -> Self {
-        Exact {
-            gains: p.controller().gains,
-            mass: p.plant().mass,
-            force: p.force_loop(),
-        }
-    }
 }
 
 impl<T: Real> Exact<T> {

@@ -1,7 +1,7 @@
 //! LuGre observer for the bristle state, which no sensor measures (erratum E8):
 //! `z_hat' = v - |v| z_hat / g_nom(v)`, with the controller's nominal friction parameters.
 
-use crate::friction::LugreAxis;
+use crate::plant::friction::LugreAxis;
 use crate::{Real, Vec6};
 
 /// The observer, one nominal LuGre axis per axis (only `sigma0`, `fc`, `fs`, `vs` matter).

@@ -1,7 +1,6 @@
 //! PD position + proportional force controller (3.49): `tau = -Kv r + tau_f`.
 
 use super::{Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
-use crate::params::Params;
 use crate::{Real, Vec6};
 
 /// The hybrid PD / proportional force controller, the paper's baseline.
@@ -11,16 +10,6 @@ pub struct Pd<T: Real = f64> {
     pub gains: PositionGains<T>,
     /// The force loop.
     pub force: ForceLoop<T>,
-}
-
-impl Pd {
-    /// From validated parameters.
-    pub fn new(p: &Params) -> Self {
-        Pd {
-            gains: p.controller().gains,
-            force: p.force_loop(),
-        }
-    }
 }
 
 impl<T: Real> Pd<T> {

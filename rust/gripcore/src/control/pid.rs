@@ -3,7 +3,6 @@
 //! The force integral runs only while the gate is open (no wind-up before contact).
 
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
-use crate::params::Params;
 use crate::{Real, Vec6};
 
 /// The hybrid PID / PI-force controller. State: `(integral of r, integral of lambda_e)`.
@@ -17,19 +16,6 @@ pub struct Pid<T: Real = f64> {
     pub kfi: Vec6<T>,
     /// The proportional force loop and its gate.
     pub force: ForceLoop<T>,
-}
-
-impl Pid {
-    /// From validated parameters.
-    pub fn new(p: &Params) -> Self {
-        let c = p.controller();
-        Pid {
-            gains: c.gains,
-            ki: c.ki,
-            kfi: c.kfi,
-            force: p.force_loop(),
-        }
-    }
 }
 
 impl<T: Real> Pid<T> {

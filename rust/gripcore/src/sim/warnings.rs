@@ -1,7 +1,8 @@
 //! Inputs that are legal but suspicious: reported, never refused.
 
+use super::params::Params;
 use crate::control::ControllerKind;
-use crate::params::Params;
+use crate::plant::Friction;
 use crate::Vector6;
 use core::fmt;
 
@@ -50,22 +51,32 @@ impl fmt::Display for Warning {
 /// `sqrt((ks (1 + Kf) + Kv Lambda) / M)`, and for the critic the leakage rate
 /// `kappa Gamma` of (3.26).
 pub fn fastest_time_constant(p: &Params) -> f64 {
-    let c = p.config();
-    let k = &c.controller;
-    let robust = if k.kind == ControllerKind::Critic && k.eps > 0.0 {
-        k.K / k.eps
+    let k = p.controller();
+    let critic = &k.critic;
+    let robust = if k.kind == ControllerKind::Critic && critic.eps > 0.0 {
+        critic.k / critic.eps
     } else {
         Vector6::zeros()
     };
-    let damping = k.Kv + c.friction.sigma1 + c.friction.fv + robust;
-    let stiffness =
-        c.contact.ks.component_mul(&(k.Kf.add_scalar(1.0))) + k.Kv.component_mul(&k.Lambda);
-    let mass = p.plant().mass;
+    let plant = p.plant();
+    let viscous = match &plant.friction {
+        Friction::Lugre { axes, .. } => {
+            Vector6::from_fn(|i, _| axes.get(i).map_or(0.0, |a| a.sigma1 + a.fv))
+        }
+        Friction::None => Vector6::zeros(),
+    };
+    let damping = k.gains.kv + viscous + robust;
+    let stiffness = plant
+        .contact
+        .ks
+        .component_mul(&(k.force.kf.add_scalar(1.0)))
+        + k.gains.kv.component_mul(&k.gains.lambda_gain);
+    let mass = plant.mass;
     let rate = damping
         .component_div(&mass)
         .zip_map(&stiffness.component_div(&mass), |d, s| d.max(libm::sqrt(s)));
     let leakage = if k.kind == ControllerKind::Critic {
-        k.kappa * k.Gamma
+        critic.kappa * critic.gamma
     } else {
         0.0
     };
@@ -74,18 +85,19 @@ pub fn fastest_time_constant(p: &Params) -> f64 {
 
 /// The warnings a run's parameters deserve, at most one of each kind.
 pub fn warnings(p: &Params) -> impl Iterator<Item = Warning> {
-    let c = p.config();
     let first = |v: Vector6| v.iter().position(|&x| x > 0.0);
-    let stiction = first(c.friction.fc - c.friction.fs)
-        .filter(|_| c.friction.model == crate::params::FrictionModel::Lugre)
-        .map(|axis| Warning::NoStictionPeak { axis });
+    let stiction = match &p.plant().friction {
+        Friction::Lugre { axes, .. } => axes.iter().position(|a| a.fc > a.fs),
+        Friction::None => None,
+    }
+    .map(|axis| Warning::NoStictionPeak { axis });
     let step = p.sim().period / f64::from(p.sim().substeps);
     let tc = fastest_time_constant(p);
     let large = (step > tc).then_some(Warning::StepTooLarge {
         step,
         time_constant: tc,
     });
-    let inside = first(c.reference.start - c.contact.points)
+    let inside = first(p.reference().start - p.plant().contact.points)
         .map(|axis| Warning::StartsInsideObject { axis });
     [stiction, large, inside].into_iter().flatten()
 }

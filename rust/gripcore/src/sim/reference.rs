@@ -1,7 +1,8 @@
 //! Reference trajectories: the paper's straight line at constant speed and a minimum-jerk
 //! alternative, each from `start` to `end` in `duration` seconds and then holding `end`.
 
-use crate::{Real, Vec6, Vector6};
+use crate::control::Desired;
+use crate::Vector6;
 
 /// The reference's shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -10,28 +11,6 @@ pub enum ReferenceKind {
     Line,
     /// Minimum jerk: `s = 10 u^3 - 15 u^4 + 6 u^5`, `u = t / T`, smooth at both ends.
     MinJerk,
-}
-
-/// A desired position, velocity and acceleration per axis.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Desired<T: Real = f64> {
-    /// `q_d`, m.
-    pub q: Vec6<T>,
-    /// `v_d`, m/s.
-    pub v: Vec6<T>,
-    /// `a_d`, m/s^2.
-    pub a: Vec6<T>,
-}
-
-impl Desired<f64> {
-    /// In another scalar.
-    pub fn cast<U: Real>(&self) -> Desired<U> {
-        Desired {
-            q: crate::cast6(&self.q),
-            v: crate::cast6(&self.v),
-            a: crate::cast6(&self.a),
-        }
-    }
 }
 
 /// A validated reference path.

@@ -3,6 +3,15 @@
 
 use crate::{Real, Vector6};
 
+/// `friction.model`: which friction law the axes have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrictionModel {
+    /// LuGre (3.2).
+    Lugre,
+    /// No friction.
+    None,
+}
+
 /// Which sign the bristle term takes in the dynamics (erratum E2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FrictionSign {

@@ -1,30 +1,10 @@
-//! The six-axis gripper plant (3.1), (3.6): `M v' = tau - F - lambda - tau_d`, with LuGre
+//! The six-axis gripper (3.1), (3.6): `M v' = tau - F - lambda - tau_d`, with LuGre
 //! friction `F` and bristle state `z`.
 
-use crate::contact::Contact;
-use crate::friction::Friction;
+use super::contact::Contact;
+use super::friction::Friction;
 use crate::integrate::State;
 use crate::Vector6;
-
-/// Which mass formula (3.7a) uses (erratum E1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MassFormula {
-    /// `M = J_G / gamma^2 + m`: the pinion's inertia reflected to the finger plus the
-    /// finger's own mass (70.7 kg with the paper's values).
-    Reflected,
-    /// `M = J_G / (gamma^2 + m)` as printed (6.1e-5 kg).
-    AsPrinted,
-}
-
-impl MassFormula {
-    /// The axis mass from (3.7a), kg.
-    pub fn mass(self, j_g: f64, m: f64, gamma: f64) -> f64 {
-        match self {
-            MassFormula::Reflected => j_g / (gamma * gamma) + m,
-            MassFormula::AsPrinted => j_g / (gamma * gamma + m),
-        }
-    }
-}
 
 /// Plant state per axis: position `q` (m), velocity `v` (m/s), bristle state `z` (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,7 +47,7 @@ impl State for PlantState {
 
 /// The gripper: masses, friction and the contact with the object.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plant {
+pub struct Gripper {
     /// Axis masses `M` (3.7a), kg.
     pub mass: Vector6,
     /// `1 / M`, kg^-1 (derived once).
@@ -90,7 +70,7 @@ pub struct PlantEval {
     pub z_dot: Vector6,
 }
 
-impl Plant {
+impl Gripper {
     /// Friction and contact at a state: everything of the right-hand side but the torque.
     #[inline]
     pub fn eval(&self, x: &PlantState) -> PlantEval {

@@ -1,0 +1,96 @@
+//! The core's schema for Python: every field with its kind, shape, default, unit, rule,
+//! description and words, and the defaults as a nested dict.
+
+use gripcore::config::schema::{FieldRef, Kind};
+use gripcore::config::DERIVED;
+use gripcore::Config;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// A field's value as Python sees it: a float (an axis value the same on every axis), a
+/// list of 6, an int, a word, a 6 x 24 list of lists, or None.
+pub fn value<'py>(py: Python<'py>, r: FieldRef<'_>) -> PyResult<Bound<'py, PyAny>> {
+    let axes = |v: &gripcore::Vector6| -> PyResult<Bound<'py, PyAny>> {
+        match v.iter().all(|&x| x == v[0]) {
+            true => Ok(v[0].into_pyobject(py)?.into_any()),
+            false => Ok(PyList::new(py, v.iter())?.into_any()),
+        }
+    };
+    match r {
+        FieldRef::Float(x) => Ok(x.into_pyobject(py)?.into_any()),
+        FieldRef::Axis(v) | FieldRef::OptionalAxis(Some(v)) => axes(v),
+        FieldRef::OptionalAxis(None) => Ok(py.None().into_bound(py)),
+        FieldRef::Int(n) => Ok(n.into_pyobject(py)?.into_any()),
+        FieldRef::Word(w) => Ok(w.into_pyobject(py)?.into_any()),
+        FieldRef::Matrix(b) => {
+            let rows: PyResult<Vec<_>> = b
+                .row_iter()
+                .map(|row| PyList::new(py, row.iter()))
+                .collect();
+            Ok(PyList::new(py, rows?)?.into_any())
+        }
+    }
+}
+
+fn kind_name(kind: Kind) -> (&'static str, Vec<usize>, bool) {
+    match kind {
+        Kind::Float => ("float", vec![], false),
+        Kind::Axis => ("axis", vec![gripcore::AXES], false),
+        Kind::OptionalAxis => ("axis", vec![gripcore::AXES], true),
+        Kind::Int => ("int", vec![], false),
+        Kind::Word(_) => ("word", vec![], false),
+        Kind::Matrix => ("matrix", vec![gripcore::AXES, 24], false),
+    }
+}
+
+/// Every field of the schema, in TOML order.
+#[pyfunction]
+pub fn schema(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let defaults = Config::default();
+    let out = PyList::empty(py);
+    for section in defaults.sections() {
+        for f in section.fields() {
+            let d = PyDict::new(py);
+            let (kind, shape, optional) = kind_name(f.kind);
+            d.set_item("section", section.name())?;
+            d.set_item("name", f.name)?;
+            d.set_item("path", f.path)?;
+            d.set_item("kind", kind)?;
+            d.set_item("shape", shape)?;
+            d.set_item("optional", optional)?;
+            let default = section.get(f.name).map(|r| value(py, r)).transpose()?;
+            d.set_item("default", default)?;
+            let derived = DERIVED
+                .iter()
+                .find(|(p, _)| *p == f.path)
+                .map(|(_, from)| *from);
+            d.set_item("derived", derived)?;
+            d.set_item("unit", f.unit)?;
+            d.set_item("description", f.description)?;
+            d.set_item("rule", f.rule.text())?;
+            let words = match f.kind {
+                Kind::Word(w) => Some(w.to_vec()),
+                _ => None,
+            };
+            d.set_item("words", words)?;
+            out.append(d)?;
+        }
+    }
+    Ok(out)
+}
+
+/// The defaults, as a nested dict of sections.
+#[pyfunction]
+pub fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let defaults = Config::default();
+    let out = PyDict::new(py);
+    for section in defaults.sections() {
+        let d = PyDict::new(py);
+        for f in section.fields() {
+            let v = section.get(f.name).map(|r| value(py, r)).transpose()?;
+            d.set_item(f.name, v)?;
+        }
+        out.set_item(section.name(), d)?;
+    }
+    Ok(out)
+}

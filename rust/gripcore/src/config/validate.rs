@@ -1,0 +1,266 @@
+//! Validation, once: every field against its rule (from the schema), then the rules that
+//! tie fields together, then each block's own parameters.
+
+use super::schema::{FieldRef, Rule};
+use super::Config;
+use crate::control::critic::CriticParams;
+use crate::control::observer::LugreObserver;
+use crate::control::{ControllerParams, ForceLoop, PositionGains};
+use crate::error::{ConfigError, ConfigErrors, Index};
+use crate::plant::{Contact, Friction, FrictionModel, Gripper, LugreAxis};
+use crate::sim::disturbance::{Disturbance, DisturbanceKind, SensorNoise};
+use crate::sim::reference::Reference;
+use crate::sim::{Mode, Params, SimParams};
+use crate::Vector6;
+
+/// Shortest path a reference may take, s (its acceleration goes as 1 / duration^2).
+pub const MIN_DURATION: f64 = 1e-6;
+
+/// Largest number of steps a run may take (about 10^12: hours of wall time).
+pub const MAX_STEPS: f64 = 1e12;
+
+/// Check one number against a rule; a non-finite number breaks "must be finite".
+fn check(errors: &mut ConfigErrors, field: &'static str, index: Option<Index>, x: f64, rule: Rule) {
+    if !rule.holds(x) {
+        let rule = if x.is_finite() {
+            rule.text()
+        } else {
+            Rule::Finite.text()
+        };
+        errors.push(ConfigError {
+            field,
+            index,
+            value: x,
+            rule,
+        });
+    }
+}
+
+/// Each axis against the rule; one value on every axis breaks it once, not six times.
+fn check_axes(errors: &mut ConfigErrors, field: &'static str, v: &Vector6, rule: Rule) {
+    let first = v.x;
+    if v.iter().all(|&x| x.to_bits() == first.to_bits()) {
+        return check(errors, field, None, first, rule);
+    }
+    for (i, &x) in v.iter().enumerate() {
+        check(errors, field, Some(Index::Axis(i)), x, rule);
+    }
+}
+
+/// Every field against the rule the schema gives it.
+fn check_fields(c: &Config, errors: &mut ConfigErrors) {
+    for section in c.sections() {
+        for f in section.fields() {
+            let Some(value) = section.get(f.name) else {
+                continue;
+            };
+            match value {
+                FieldRef::Float(x) => check(errors, f.path, None, x, f.rule),
+                FieldRef::Int(n) => check(errors, f.path, None, n as f64, f.rule),
+                FieldRef::Axis(v) | FieldRef::OptionalAxis(Some(v)) => {
+                    check_axes(errors, f.path, v, f.rule)
+                }
+                FieldRef::Matrix(b) => {
+                    for i in 0..b.nrows() {
+                        for j in 0..b.ncols() {
+                            let x = b.get((i, j)).copied().unwrap_or_default();
+                            check(errors, f.path, Some(Index::Entry(i, j)), x, f.rule);
+                        }
+                    }
+                }
+                FieldRef::OptionalAxis(None) | FieldRef::Word(_) => {}
+            }
+        }
+    }
+}
+
+/// The axis masses `M` of (3.7a); a tiny or huge `gamma` is named if one is not finite
+/// and positive.
+fn axis_masses(c: &Config, errors: &mut ConfigErrors) -> Vector6 {
+    let g = &c.gripper;
+    let mass = g.J_G.zip_zip_map(&g.m, &g.gamma, |j, m, gamma| {
+        g.mass_formula.mass(j, m, gamma)
+    });
+    for (i, &m) in mass.iter().enumerate() {
+        let at = |v: &Vector6| v.get(i).copied().unwrap_or_default();
+        let (j_g, m_f, gamma) = (at(&g.J_G), at(&g.m), at(&g.gamma));
+        let inputs_valid = Rule::Positive.holds(j_g)
+            && Rule::NonNegative.holds(m_f)
+            && Rule::Positive.holds(gamma);
+        if inputs_valid && !(m.is_finite() && m > 0.0) {
+            errors.push(ConfigError {
+                field: "gripper.gamma",
+                index: Some(Index::Axis(i)),
+                value: gamma,
+                rule: "gives (with gripper.J_G and gripper.m) no finite axis mass M > 0 in (3.7a)",
+            });
+        }
+    }
+    mass
+}
+
+/// Steps (or control periods) of the run, the time each advances, and the plant
+/// substeps per period.
+fn timing(c: &Config, errors: &mut ConfigErrors) -> (f64, f64, u32) {
+    let s = &c.sim;
+    let (period, substeps, steps, field) = match s.mode {
+        Mode::Continuous => (
+            s.dt,
+            1,
+            libm::round(s.t_end / s.dt),
+            "sim.t_end / sim.dt (number of steps)",
+        ),
+        Mode::Sampled => (
+            1.0 / s.control_rate,
+            s.substeps,
+            libm::round(s.t_end * s.control_rate),
+            "sim.t_end * sim.control_rate (number of control periods)",
+        ),
+    };
+    let rule = Rule::AtLeast {
+        min: 1.0,
+        text: "must be between 1 and 1e12",
+    };
+    // Only meaningful once its inputs are valid.
+    let inputs_valid = s.t_end > 0.0 && s.dt > 0.0 && s.control_rate > 0.0;
+    if inputs_valid && !(rule.holds(steps) && steps <= MAX_STEPS) {
+        errors.push(ConfigError {
+            field,
+            index: None,
+            value: steps,
+            rule: rule.text(),
+        });
+    }
+    (steps, period, substeps)
+}
+
+fn lugre_axes(
+    sigma0: &Vector6,
+    sigma1: &Vector6,
+    fv: &Vector6,
+    fc: &Vector6,
+    fs: &Vector6,
+    vs: &Vector6,
+) -> [LugreAxis; crate::AXES] {
+    core::array::from_fn(|i| {
+        let at = |v: &Vector6| v.get(i).copied().unwrap_or_default();
+        LugreAxis {
+            sigma0: at(sigma0),
+            sigma1: at(sigma1),
+            fv: at(fv),
+            fc: at(fc),
+            fs: at(fs),
+            vs: at(vs),
+        }
+    })
+}
+
+#[allow(clippy::result_large_err)] // no heap: kept inline, and `Params` is larger still
+pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
+    let mut errors = ConfigErrors::new();
+    check_fields(c, &mut errors);
+    let mass = axis_masses(c, &mut errors);
+    let d = &c.disturbance;
+    if d.kind == DisturbanceKind::Noise {
+        for (i, &x) in d.amplitude.iter().enumerate() {
+            if x.is_finite() && x < 0.0 {
+                errors.push(ConfigError {
+                    field: "disturbance.amplitude",
+                    index: Some(Index::Axis(i)),
+                    value: x,
+                    rule: "must be >= 0 (a standard deviation) when disturbance.kind = \"noise\"",
+                });
+            }
+        }
+    }
+    let (steps, period, substeps) = timing(c, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+
+    let f = &c.friction;
+    let friction = match f.model {
+        FrictionModel::None => Friction::None,
+        FrictionModel::Lugre => Friction::Lugre {
+            axes: lugre_axes(&f.sigma0, &f.sigma1, &f.fv, &f.fc, &f.fs, &f.vs),
+            sign: f.sign,
+        },
+    };
+    let o = &c.observer;
+    let zeros = Vector6::zeros();
+    let observer = LugreObserver {
+        nominal: lugre_axes(
+            &o.sigma0.unwrap_or(f.sigma0),
+            &zeros,
+            &zeros,
+            &o.fc.unwrap_or(f.fc),
+            &o.fs.unwrap_or(f.fs),
+            &o.vs.unwrap_or(f.vs),
+        ),
+    };
+    let k = &c.controller;
+    let inv_mass = mass.map(|m| 1.0 / m);
+    Ok(Params {
+        plant: Gripper {
+            mass,
+            inv_mass,
+            friction,
+            contact: Contact {
+                ks: c.contact.ks,
+                points: c.contact.points,
+            },
+        },
+        reference: Reference {
+            kind: c.reference.kind,
+            start: c.reference.start,
+            end: c.reference.end.unwrap_or(c.contact.points),
+            duration: c.reference.duration,
+        },
+        lambda_d: c.force.desired,
+        controller: ControllerParams {
+            kind: k.kind,
+            gains: PositionGains {
+                kv: k.Kv,
+                lambda_gain: k.Lambda,
+            },
+            force: ForceLoop {
+                kf: k.Kf,
+                gate: c.force.gate,
+            },
+            ki: k.Ki,
+            kfi: k.Kfi,
+            critic: CriticParams {
+                gamma: k.Gamma,
+                p: k.P,
+                b: k.B,
+                k: k.K,
+                eps: k.eps,
+                kappa: k.kappa,
+                basis: k.basis,
+                z_source: k.z_source,
+                observer,
+            },
+            mass,
+            inv_mass,
+        },
+        disturbance: Disturbance {
+            kind: d.kind,
+            amplitude: d.amplitude,
+            frequency: d.frequency,
+        },
+        noise: SensorNoise {
+            position: c.noise.position,
+            velocity: c.noise.velocity,
+            force: c.noise.force,
+        },
+        sim: SimParams {
+            mode: c.sim.mode,
+            steps: steps as u64,
+            period,
+            substeps,
+            log_every: c.sim.log_every,
+            seed: c.sim.seed,
+            switches: c.sim.switches,
+        },
+    })
+}

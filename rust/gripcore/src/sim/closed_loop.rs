@@ -1,0 +1,351 @@
+//! The closed loop: plant, controller, reference and environment, stepped at a fixed rate.
+//!
+//! - `continuous`: one RK4 step of the joined state `[plant; controller]`, the torque
+//!   re-evaluated at every stage. With [`Switches::Locate`] (the default) the sides of
+//!   the contacts and of the path's end are frozen over a step and every crossing inside
+//!   it is located and met, so RK4 keeps fourth order across them.
+//! - `sampled`: every `1 / control_rate` s the controller reads the sensors and updates
+//!   its state by forward Euler ([`SampledController::update`]); the torque is held (zero-
+//!   order hold) while the plant takes `substeps` RK4 steps.
+
+use super::disturbance::{Draw, Environment};
+use super::log::Record;
+use super::params::{Params, SimParams};
+use super::reference::Reference;
+use super::switches::{Modes, Switches};
+use crate::control::sampled::SampledController;
+use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
+use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
+use crate::integrate::{rk4_with_k1, State};
+use crate::plant::{Gripper, PlantEval, PlantState};
+use crate::Vector6;
+
+/// The first non-finite value of a sample's command or `f(h)`, as a divergence at `t`.
+fn sample_divergence(t: f64, cmd: &Command, f_true: &Vector6) -> Option<Divergence> {
+    let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
+    let found = bad(&cmd.tau)
+        .or_else(|| bad(&cmd.f_hat))
+        .map(|axis| (axis, Quantity::Torque))
+        .or_else(|| bad(f_true).map(|axis| (axis, Quantity::Model)));
+    found.map(|(axis, quantity)| Divergence {
+        t,
+        axis,
+        quantity,
+        reason: Reason::NotFinite,
+    })
+}
+
+/// What the loop senses at an instant: plant internals, measurement, setpoint.
+struct Sensed {
+    plant: PlantEval,
+    measurement: Measurement,
+    truth: Truth,
+    setpoint: Setpoint,
+}
+
+/// The joined state of plant and controller (continuous mode).
+pub(super) type Joined<C> = (PlantState, <C as Controller>::State);
+
+/// A closed-loop simulation. Parameters (plant, reference, timing) apart from state
+/// (plant state, controller state, step count).
+#[derive(Debug, Clone)]
+pub struct ClosedLoop<C: Controller> {
+    pub(super) plant: Gripper,
+    pub(super) reference: Reference,
+    pub(super) lambda_d: Vector6,
+    pub(super) lambda_gain: Vector6,
+    pub(super) sim: SimParams,
+    pub(super) settling_band: f64,
+    pub(super) env: Environment,
+    /// The controller and its state.
+    pub controller: SampledController<C>,
+    /// The plant state.
+    pub plant_state: PlantState,
+    /// The sides of the switches, frozen over a step (continuous mode, `Locate`).
+    pub modes: Modes,
+    /// Steps (or control periods) taken.
+    pub taken: u64,
+}
+
+/// What one [`ClosedLoop::step`] did. Each carries the sample of the instant the step
+/// started from (state, setpoint, the command applied and `f(h)`), when it is finite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Step {
+    /// One step (or control period) taken; more follow.
+    Advanced(Record),
+    /// The run's end: the last instant, sampled without stepping.
+    Finished(Record),
+    /// The run stopped: the command or `f(h)` at the step's start was not finite (no
+    /// sample), or the state after the step is not finite or out of bounds.
+    Diverged(Option<Record>, Divergence),
+}
+
+impl<C: Controller> ClosedLoop<C> {
+    /// A run at `t = 0`: the fingers at rest at the reference's start.
+    pub fn new(p: &Params, controller: C) -> Self {
+        let reference = *p.reference();
+        let span = (reference.end - reference.start).amax();
+        ClosedLoop {
+            plant: *p.plant(),
+            reference,
+            lambda_d: *p.lambda_d(),
+            lambda_gain: p.controller().gains.lambda_gain,
+            sim: *p.sim(),
+            settling_band: if span > 0.0 { 0.02 * span } else { 1e-6 },
+            env: Environment::new(*p.disturbance(), *p.noise(), p.sim().seed),
+            controller: SampledController::new(controller, p.sim().period),
+            plant_state: PlantState::at_rest(reference.start),
+            modes: Modes {
+                touching: p.plant().contact.touching(&reference.start),
+                moving: reference.duration > 0.0,
+            },
+            taken: 0,
+        }
+    }
+
+    /// The sides a step from `t` starts on: the carried ones when switches are located
+    /// (a path that ended exactly at `t` has stopped), else those of the state.
+    #[inline]
+    fn modes_now(&self, locate: bool, t: f64, q: &Vector6) -> Modes {
+        if locate {
+            Modes {
+                moving: self.modes.moving && t < self.reference.duration,
+                ..self.modes
+            }
+        } else {
+            self.modes_of(t, q)
+        }
+    }
+
+    /// The sides of the switches at a state: what a stage sees when they are not frozen.
+    #[inline]
+    fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
+        Modes {
+            touching: self.plant.contact.touching(q),
+            moving: t < self.reference.duration,
+        }
+    }
+
+    /// Time of step `k`, s.
+    #[inline]
+    pub(super) fn time(&self, k: u64) -> f64 {
+        k as f64 * self.sim.period
+    }
+
+    #[inline(always)]
+    fn sense(&self, t: f64, x: &PlantState, draw: &Draw, modes: &Modes) -> Sensed {
+        let mut plant = self.plant.eval(x);
+        let (lambda, sensed) = self.plant.contact.force_on_side(&x.q, &modes.touching);
+        plant.lambda = lambda;
+        let measurement = Measurement {
+            q: x.q + draw.position,
+            v: x.v + draw.velocity,
+            lambda: sensed + draw.force,
+        };
+        let truth = Truth {
+            z: x.z,
+            friction: plant.friction,
+        };
+        let setpoint = Setpoint {
+            desired: self.reference.at_phase(t, modes.moving),
+            lambda_d: self.lambda_d,
+        };
+        Sensed {
+            plant,
+            measurement,
+            truth,
+            setpoint,
+        }
+    }
+
+    /// Joined right-hand side (continuous mode), on the frozen sides if given.
+    #[inline(always)]
+    fn joined_rate(&self, t: f64, x: &Joined<C>, draw: &Draw, frozen: Option<&Modes>) -> Joined<C> {
+        let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &x.0.q));
+        let s = self.sense(t, &x.0, draw, &modes);
+        let (cmd, xc_dot) =
+            self.controller
+                .controller
+                .evaluate(&x.1, &s.measurement, &s.truth, &s.setpoint);
+        (self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw), xc_dot)
+    }
+
+    /// One RK4 step of the joined state on frozen sides.
+    #[inline]
+    pub(super) fn frozen_step(
+        &self,
+        t: f64,
+        h: f64,
+        x: &Joined<C>,
+        draw: &Draw,
+        modes: &Modes,
+    ) -> Joined<C> {
+        crate::integrate::rk4(x, h, |c, y| self.joined_rate(t + c, y, draw, Some(modes)))
+    }
+
+    #[inline(always)]
+    fn plant_rate(
+        &self,
+        t: f64,
+        x: &PlantState,
+        e: &PlantEval,
+        tau: &Vector6,
+        draw: &Draw,
+    ) -> PlantState {
+        self.plant.derivative(x, e, tau, &self.env.tau_d(t, draw))
+    }
+
+    /// The true `f(h)` (3.13) at a state, for the log and `rms_nn_error`.
+    fn f_true(&self, x: &PlantState, e: &PlantEval, d: &Desired) -> Vector6 {
+        f_of_h(
+            &e.friction,
+            &self.plant.mass,
+            &self.lambda_gain,
+            &d.a,
+            &(x.v - d.v),
+        )
+    }
+
+    /// Advance one step (or control period) from time `t`; returns the command applied at
+    /// its start, with the sensed instant, so the caller can log and measure it.
+    fn advance(&mut self, t: f64, draw: &Draw) -> (Command, Sensed) {
+        let x = self.plant_state;
+        let h = self.sim.period;
+        let locate = self.sim.switches == Switches::Locate && !self.sim.is_sampled();
+        let modes = self.modes_now(locate, t, &x.q);
+        let s = self.sense(t, &x, draw, &modes);
+        let cmd = match self.sim.is_sampled() {
+            false => {
+                let xc = self.controller.state;
+                let (cmd, xc_dot) =
+                    self.controller
+                        .controller
+                        .evaluate(&xc, &s.measurement, &s.truth, &s.setpoint);
+                let k1 = (self.plant_rate(t, &x, &s.plant, &cmd.tau, draw), xc_dot);
+                let frozen = locate.then_some(&modes);
+                let next = rk4_with_k1(&(x, xc), h, k1, |c, y| {
+                    self.joined_rate(t + c, y, draw, frozen)
+                });
+                let (next, modes) = if locate {
+                    self.meet_switches(t, h, (x, xc), next, draw, modes)
+                } else {
+                    (next, modes)
+                };
+                (self.plant_state, self.controller.state) = next;
+                self.modes = modes;
+                cmd
+            }
+            true => {
+                let cmd = self
+                    .controller
+                    .update(&s.measurement, &s.truth, &s.setpoint);
+                let hs = h / f64::from(self.sim.substeps);
+                let mut y = x;
+                let mut k1 = self.plant_rate(t, &x, &s.plant, &cmd.tau, draw);
+                for j in 0..self.sim.substeps {
+                    let t0 = t + f64::from(j) * hs;
+                    y = rk4_with_k1(&y, hs, k1, |c, y| {
+                        self.plant_rate(t0 + c, y, &self.plant.eval(y), &cmd.tau, draw)
+                    });
+                    k1 = self.plant_rate(t0 + hs, &y, &self.plant.eval(&y), &cmd.tau, draw);
+                }
+                self.plant_state = y;
+                cmd
+            }
+        };
+        (cmd, s)
+    }
+
+    /// The command the controller would give now, without stepping (for the last sample).
+    fn peek(&self, t: f64, draw: &Draw) -> (Command, Sensed) {
+        let locate = self.sim.switches == Switches::Locate && !self.sim.is_sampled();
+        let modes = self.modes_now(locate, t, &self.plant_state.q);
+        let s = self.sense(t, &self.plant_state, draw, &modes);
+        let (cmd, _) = self.controller.controller.evaluate(
+            &self.controller.state,
+            &s.measurement,
+            &s.truth,
+            &s.setpoint,
+        );
+        (cmd, s)
+    }
+
+    fn check(&self, t: f64) -> Option<Divergence> {
+        let x = &self.plant_state;
+        let bad = |v: &Vector6, bound: f64| v.iter().position(|a| a.is_nan() || a.abs() > bound);
+        let found = bad(&x.q, POSITION_BOUND)
+            .map(|i| (i, Quantity::Position))
+            .or_else(|| bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))
+            .or_else(|| bad(&x.z, f64::MAX).map(|i| (i, Quantity::Bristle)))
+            .or_else(|| {
+                self.controller
+                    .state
+                    .first_non_finite()
+                    .map(|i| (i % crate::AXES, Quantity::Controller))
+            });
+        found.map(|(axis, quantity)| {
+            let finite = match quantity {
+                Quantity::Position => x.q.get(axis).is_some_and(|q| q.is_finite()),
+                _ => false,
+            };
+            Divergence {
+                t,
+                axis,
+                quantity,
+                reason: if finite {
+                    Reason::OutOfBounds
+                } else {
+                    Reason::NotFinite
+                },
+            }
+        })
+    }
+
+    /// Advance one step (one control period in sampled mode) and say what happened. At
+    /// the end of the run it samples the last instant without stepping, as often as it is
+    /// called.
+    pub fn step(&mut self) -> Step {
+        let k = self.taken;
+        let t = self.time(k);
+        let x = self.plant_state;
+        let weights_norm = self
+            .controller
+            .controller
+            .weights_norm(&self.controller.state);
+        let draw = self.env.draw();
+        let last = k >= self.sim.steps;
+        let (cmd, s) = if last {
+            self.peek(t, &draw)
+        } else {
+            self.advance(t, &draw)
+        };
+        let d = &s.setpoint.desired;
+        let f_true = self.f_true(&x, &s.plant, d);
+        // A finite state can still give a non-finite command or f(h): stop before it
+        // reaches a sample.
+        if let Some(divergence) = sample_divergence(t, &cmd, &f_true) {
+            return Step::Diverged(None, divergence);
+        }
+        let record = Record {
+            t,
+            q: x.q,
+            q_des: d.q,
+            v: x.v,
+            v_des: d.v,
+            z: x.z,
+            force: s.plant.lambda,
+            force_des: self.lambda_d,
+            command: cmd,
+            f_true,
+            weights_norm,
+        };
+        if last {
+            return Step::Finished(record);
+        }
+        self.taken += 1;
+        match self.check(self.time(self.taken)) {
+            Some(divergence) => Step::Diverged(Some(record), divergence),
+            None => Step::Advanced(record),
+        }
+    }
+}

@@ -1,0 +1,19 @@
+//! The simulation around the blocks: the reference path, the disturbance and sensor
+//! noise, the closed loop with its public [`ClosedLoop::step`], the location of the
+//! switches inside a step, [`run`] (a loop over `step` with a sink, the metrics and a
+//! poll), the metrics, the log and the warnings.
+
+pub mod closed_loop;
+pub mod disturbance;
+pub mod log;
+pub mod metrics;
+pub mod params;
+pub mod reference;
+pub mod run;
+pub mod switches;
+pub mod warnings;
+
+pub use closed_loop::{ClosedLoop, Step};
+pub use params::{Mode, Params, SimParams};
+pub use run::{run, Outcome};
+pub use switches::Switches;

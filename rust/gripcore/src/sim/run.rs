@@ -1,0 +1,97 @@
+//! A whole run: a loop over [`ClosedLoop::step`] that feeds the sink and the metrics and
+//! polls the caller, and [`run`], which builds the configured controller for it.
+
+use super::closed_loop::{ClosedLoop, Step};
+use super::log::Sink;
+use super::metrics::{Metrics, MetricsAccumulator, Observation};
+use super::params::Params;
+use crate::control::law::WithController;
+use crate::control::Controller;
+use crate::error::Divergence;
+
+/// Plant RK4 steps between two calls of the run's `keep_going` poll.
+pub const POLL_EVERY: u64 = 1 << 14;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Metrics over the steps taken.
+    pub metrics: Metrics,
+    /// Set when the state stopped being finite (the run stopped there).
+    pub divergence: Option<Divergence>,
+    /// Set when the `keep_going` poll returned false.
+    pub interrupted: bool,
+    /// Steps (or control periods) taken.
+    pub steps: u64,
+}
+
+impl<C: Controller> ClosedLoop<C> {
+    /// Run to the end (or until `keep_going` returns false, polled about every
+    /// [`POLL_EVERY`] plant steps, or until the state, the command or `f(h)` stops being
+    /// finite), logging `t = 0` and every `log_every`-th step.
+    pub fn run<S: Sink>(&mut self, sink: &mut S, mut keep_going: impl FnMut() -> bool) -> Outcome {
+        let mut acc = MetricsAccumulator::new(self.settling_band);
+        let log_every = u64::from(self.sim.log_every);
+        // Poll after about POLL_EVERY plant RK4 steps, whatever the substeps.
+        let poll_every = (POLL_EVERY / u64::from(self.sim.substeps)).max(1);
+        let (mut interrupted, mut divergence) = (false, None);
+        loop {
+            let k = self.taken;
+            let (sample, more) = match self.step() {
+                Step::Advanced(r) => (Some(r), true),
+                Step::Finished(r) => (Some(r), false),
+                Step::Diverged(r, d) => {
+                    divergence = Some(d);
+                    (r, false)
+                }
+            };
+            if let Some(r) = &sample {
+                let e = r.q - r.q_des;
+                acc.observe(&Observation {
+                    t: r.t,
+                    e: &e,
+                    lambda: &r.force,
+                    lambda_d: &r.force_des,
+                    penetration: &self.plant.contact.penetration(&r.q),
+                    nn_error: &(r.f_true - r.command.f_hat),
+                });
+                if k % log_every == 0 {
+                    sink.record(r);
+                }
+            }
+            if !more {
+                break;
+            }
+            if self.taken % poll_every == 0 && !keep_going() {
+                interrupted = true;
+                break;
+            }
+        }
+        Outcome {
+            metrics: acc.metrics(),
+            divergence,
+            interrupted,
+            steps: self.taken,
+        }
+    }
+}
+
+/// Run the configured controller on `params` into `sink`, polling `keep_going`.
+pub fn run<S: Sink>(params: &Params, sink: &mut S, keep_going: impl FnMut() -> bool) -> Outcome {
+    struct Work<'a, S, K> {
+        params: &'a Params,
+        sink: &'a mut S,
+        keep_going: K,
+    }
+    impl<S: Sink, K: FnMut() -> bool> WithController for Work<'_, S, K> {
+        type Output = Outcome;
+        fn with<C: Controller + Copy>(self, controller: C) -> Outcome {
+            ClosedLoop::new(self.params, controller).run(self.sink, self.keep_going)
+        }
+    }
+    params.controller().dispatch(Work {
+        params,
+        sink,
+        keep_going,
+    })
+}

@@ -1,0 +1,139 @@
+//! Switches inside a continuous-mode step: where the right-hand side jumps (a finger
+//! touches or leaves the object, the path ends), fixed-step RK4 drops to first order.
+//! With [`Switches::Locate`] the sides are frozen over a step and every crossing inside it
+//! is located by regula falsi on the frozen, smooth dynamics and met exactly.
+
+use super::closed_loop::{ClosedLoop, Joined};
+use super::disturbance::Draw;
+use crate::control::Controller;
+
+/// What a continuous-mode step does where the right-hand side jumps inside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Switches {
+    /// Locate each switch and meet it: which axes touch the object (the force gate and
+    /// the contact law) and whether the path is still moving are frozen over a step;
+    /// where the step ends on the other side, the crossing is located by regula falsi on
+    /// the frozen (smooth) dynamics, the step is taken to it, and the rest with the new
+    /// side. RK4 keeps its order across contacts and the end of the path. The default.
+    Locate,
+    /// Plain fixed-step RK4 straight across, each stage on the side its state is on
+    /// (first order at a switch).
+    Ignore,
+}
+
+/// The discrete side of each switch, frozen over a step when switches are located.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Modes {
+    /// Which axes touch the object.
+    pub touching: [bool; crate::AXES],
+    /// Whether the reference is still travelling.
+    pub moving: bool,
+}
+
+/// Most switches met inside one step (a contact on each axis and the path end, twice).
+const MAX_SWITCHES_PER_STEP: usize = 14;
+
+/// Regula falsi (Illinois) iterations that locate a contact inside a step.
+const LOCATE_ITERATIONS: usize = 60;
+
+/// A contact is located to this fraction of the step.
+const LOCATE_TOLERANCE: f64 = 1e-12;
+
+/// A root of `g` in `[a, b]`, where `g(a)` and `g(b)` lie on the two sides of 0 (`> 0` or
+/// not), by regula falsi (Illinois) to a bracket of `tol`.
+fn locate(
+    mut g: impl FnMut(f64) -> f64,
+    (mut a, mut ga): (f64, f64),
+    (mut b, mut gb): (f64, f64),
+    tol: f64,
+) -> f64 {
+    let (mut a_stale, mut b_stale) = (0, 0);
+    for _ in 0..LOCATE_ITERATIONS {
+        if b - a <= tol {
+            break;
+        }
+        // Illinois: halve the weight of an end that has stayed put twice.
+        let wa = if a_stale >= 2 { 0.5 * ga } else { ga };
+        let wb = if b_stale >= 2 { 0.5 * gb } else { gb };
+        let mut c = b - wb * (b - a) / (wb - wa);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = g(c);
+        if (gc > 0.0) == (ga > 0.0) {
+            (a, ga, a_stale, b_stale) = (c, gc, 0, b_stale + 1);
+        } else {
+            (b, gb, b_stale, a_stale) = (c, gc, 0, a_stale + 1);
+        }
+    }
+    0.5 * (a + b)
+}
+
+impl<C: Controller> ClosedLoop<C> {
+    /// Meet the switches inside the step `x -> full` of length `h` from `t` (taken on the
+    /// sides `modes`): while the step ends on another side of a switch, locate the first
+    /// crossing, step to it, flip that side and take the rest of the step.
+    pub(super) fn meet_switches(
+        &self,
+        mut t: f64,
+        mut h: f64,
+        mut x: Joined<C>,
+        mut full: Joined<C>,
+        draw: &Draw,
+        mut modes: Modes,
+    ) -> (Joined<C>, Modes) {
+        let contact = self.plant.contact;
+        for _ in 0..MAX_SWITCHES_PER_STEP {
+            let end = contact.touching(&full.0.q);
+            let path_ends = modes.moving && self.reference.duration < t + h;
+            if end == modes.touching && !path_ends {
+                break;
+            }
+            // The first crossing: the path's end is known; a contact is located.
+            let path_at = if path_ends {
+                (self.reference.duration - t).max(0.0)
+            } else {
+                f64::INFINITY
+            };
+            let mut at = [f64::INFINITY; crate::AXES];
+            for (i, tau) in at.iter_mut().enumerate() {
+                if end.get(i) == modes.touching.get(i) {
+                    continue;
+                }
+                let (Some(&qs), Some(&q0), Some(&q1)) =
+                    (contact.points.get(i), x.0.q.get(i), full.0.q.get(i))
+                else {
+                    continue;
+                };
+                let g = |tau: f64| {
+                    self.frozen_step(t, tau, &x, draw, &modes)
+                        .0
+                        .q
+                        .get(i)
+                        .map_or(0.0, |q| q - qs)
+                };
+                // Already across at the start (the last step ended on the switch): now.
+                *tau = if (q0 > qs) == (q1 > qs) {
+                    0.0
+                } else {
+                    locate(g, (0.0, q0 - qs), (h, q1 - qs), LOCATE_TOLERANCE * h)
+                };
+            }
+            let first = at.iter().copied().fold(path_at, f64::min).min(h);
+            if first > 0.0 {
+                x = self.frozen_step(t, first, &x, draw, &modes);
+            }
+            (t, h) = (t + first, h - first);
+            // Flip every side that switches here.
+            let here = first + 2.0 * LOCATE_TOLERANCE * (h + first);
+            modes.moving = modes.moving && path_at > here;
+            for ((side, &tau), &is) in modes.touching.iter_mut().zip(at.iter()).zip(end.iter()) {
+                if tau <= here {
+                    *side = is;
+                }
+            }
+            full = self.frozen_step(t, h, &x, draw, &modes);
+        }
+        (full, modes)
+    }
+}
