@@ -1,4 +1,4 @@
-"""The Python layer's cost, and the batch runner's scaling (issue 4 targets).
+"""The Python layer's cost, and the batch runner's scaling.
 
 1. ``gripcore.simulate`` of the 10 s paper Case 2 with the critic (Config in, Result out,
    logging every 10th step) against the same run in the core with logging reduced to

@@ -15,48 +15,12 @@
 mod stats;
 
 use gripcore::control::sampled::SampledController;
-use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
-use gripcore::integrate::rk4;
-use gripcore::plant::PlantState;
+use gripcore::control::{ControllerKind, Measurement, Setpoint};
+use gripcore::plant::{Plant, Simulated};
 use gripcore::sim::Mode;
 use gripcore::Config;
-use gripcore::{Params, Vector6};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-
-/// The hardware: the simulated gripper, its sensors and its actuators.
-struct Hardware {
-    params: Params,
-    state: PlantState,
-    command: Vector6,
-}
-
-impl Hardware {
-    fn read_sensors(&self) -> Measurement {
-        let e = self.params.plant().eval(&self.state);
-        Measurement {
-            q: self.state.q,
-            v: self.state.v,
-            lambda: e.lambda,
-        }
-    }
-
-    fn write_actuators(&mut self, tau: Vector6) {
-        self.command = tau;
-    }
-
-    /// The world moves on for one period with the held command (10 RK4 substeps).
-    fn advance(&mut self, period: f64) {
-        let plant = *self.params.plant();
-        let tau = self.command;
-        let h = period / 10.0;
-        for _ in 0..10 {
-            self.state = rk4(&self.state, h, |_, y| {
-                plant.derivative(y, &plant.eval(y), &tau, &Vector6::zeros())
-            });
-        }
-    }
-}
 
 fn run(rate_hz: f64, seconds: f64) {
     let mut cfg = Config::default();
@@ -72,12 +36,11 @@ fn run(rate_hz: f64, seconds: f64) {
     };
     let period = 1.0 / rate_hz;
     let budget = Duration::from_secs_f64(period);
-    let mut controller = SampledController::new(params.controller().critic().embedded(), period); // z from the observer
-    let mut hw = Hardware {
-        params,
-        state: PlantState::at_rest(params.reference().start),
-        command: Vector6::zeros(),
-    };
+    // z from the observer: no sensor measures it.
+    let critic = params.controller().critic().embedded();
+    let mut controller = SampledController::new(critic, period);
+    // The hardware: here the simulated gripper, 10 RK4 substeps per period.
+    let mut hw = Simulated::at_rest(*params.plant(), params.reference().start, 10);
     let ticks = (seconds * rate_hz) as usize;
     let mut compute = Vec::with_capacity(ticks); // allocated once, before the loop
     let mut late = 0usize;
@@ -92,16 +55,20 @@ fn run(rate_hz: f64, seconds: f64) {
             late += 1; // woke more than 10 % of a period late
         }
         let t0 = Instant::now();
-        let m = hw.read_sensors();
+        let r = hw.read();
+        let m = Measurement {
+            q: r.q,
+            v: r.v,
+            lambda: r.lambda,
+        };
         let t = k as f64 * period;
         let s = Setpoint {
             desired: params.reference().at(t),
             lambda_d: *params.lambda_d(),
         };
-        let cmd = controller.update(black_box(&m), &Truth::unknown(), &s);
-        hw.write_actuators(cmd.tau);
+        let cmd = controller.update(black_box(&m), &s);
         compute.push(t0.elapsed());
-        hw.advance(period);
+        hw.step(&cmd.tau, period);
     }
     let overruns = compute.iter().filter(|&&d| d > budget).count();
     let st = stats::Stats::of(&mut compute);

@@ -8,7 +8,7 @@
 mod stats;
 
 use gripcore::control::sampled::SampledController;
-use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
+use gripcore::control::{ControllerKind, Measurement, Setpoint};
 use gripcore::sim::log::NullSink;
 use gripcore::sim::{ClosedLoop, Mode};
 use gripcore::Config;
@@ -52,7 +52,7 @@ fn main() {
                 lambda_d: *p.lambda_d(),
             };
             let t0 = Instant::now();
-            black_box(ctrl.update(black_box(&m), &Truth::unknown(), &s));
+            black_box(ctrl.update(black_box(&m), &s));
             times.push(t0.elapsed());
         }
         let st = stats::Stats::of(&mut times);

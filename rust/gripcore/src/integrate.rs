@@ -7,15 +7,6 @@ use nalgebra::SMatrix;
 pub trait State: Copy + core::fmt::Debug {
     /// `self + a * d`.
     fn axpy(&self, a: f64, d: &Self) -> Self;
-    /// `self + w[0] k[0] + ... + w[3] k[3]`, the RK4 update; one pass where it matters.
-    #[inline]
-    fn combine4(&self, w: [f64; 4], k: [&Self; 4]) -> Self {
-        let [k1, k2, k3, k4] = k;
-        self.axpy(w[0], k1)
-            .axpy(w[1], k2)
-            .axpy(w[2], k3)
-            .axpy(w[3], k4)
-    }
     /// Index of the first non-finite component, if any.
     fn first_non_finite(&self) -> Option<usize>;
 }
@@ -38,17 +29,6 @@ impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
         out.zip_apply(d, |o, di| *o += a * di);
         out
     }
-    #[inline]
-    fn combine4(&self, w: [f64; 4], k: [&Self; 4]) -> Self {
-        let mut out = *self;
-        let w = w.map(T::of);
-        let [k1, k2, k3, k4] = k;
-        let ks = k1.iter().zip(k2.iter()).zip(k3.iter().zip(k4.iter()));
-        for (o, ((a, b), (c, d))) in out.iter_mut().zip(ks) {
-            *o += w[0] * *a + w[1] * *b + w[2] * *c + w[3] * *d;
-        }
-        out
-    }
     fn first_non_finite(&self) -> Option<usize> {
         self.iter().position(|x| !x.to_f64().is_finite())
     }
@@ -66,14 +46,6 @@ impl<A: State, B: State> State for (A, B) {
     #[inline]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         (self.0.axpy(a, &d.0), self.1.axpy(a, &d.1))
-    }
-    #[inline]
-    fn combine4(&self, w: [f64; 4], k: [&Self; 4]) -> Self {
-        let [k1, k2, k3, k4] = k;
-        (
-            self.0.combine4(w, [&k1.0, &k2.0, &k3.0, &k4.0]),
-            self.1.combine4(w, [&k1.1, &k2.1, &k3.1, &k4.1]),
-        )
     }
     fn first_non_finite(&self) -> Option<usize> {
         self.0

@@ -62,7 +62,7 @@
 //!     let m = Measurement { q: Vec6::<f32>::zeros(), v: Vec6::zeros(), lambda: Vec6::zeros() };
 //!     let desired = params.reference().at(t).cast::<f32>();
 //!     let s = Setpoint { desired, lambda_d: Vec6::repeat(0.5) };
-//!     let cmd = controller.update(&m, &Truth::unknown(), &s);
+//!     let cmd = controller.update(&m, &s);
 //!     // Write cmd.tau to the actuators; cmd.pd, cmd.nn, cmd.robust, cmd.force are its parts.
 //!     assert!(cmd.tau.iter().all(|x| x.is_finite()));
 //! }

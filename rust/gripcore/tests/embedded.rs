@@ -5,7 +5,7 @@
 use gripcore::control::critic::{CriticState, ZSource};
 use gripcore::control::sampled::SampledController;
 use gripcore::control::scalar::InScalar;
-use gripcore::control::{Controller, ControllerKind, Measurement, Setpoint, Truth};
+use gripcore::control::{Controller, ControllerKind, Measurement, Setpoint};
 use gripcore::integrate::rk4;
 use gripcore::plant::PlantState;
 use gripcore::sim::log::{Log, NullSink};
@@ -41,7 +41,7 @@ fn control_updates_and_plant_steps_do_not_allocate() {
                 desired: p.reference().at(t % 12.0),
                 lambda_d: *p.lambda_d(),
             };
-            let cmd = ctrl.update(&m, &Truth::unknown(), &s);
+            let cmd = ctrl.update(&m, &s);
             x = rk4(&x, 1e-3, |_, y| {
                 plant.derivative(y, &plant.eval(y), &cmd.tau, &Vector6::zeros())
             });

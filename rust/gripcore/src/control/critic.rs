@@ -237,7 +237,8 @@ impl<T: Real> Controller<T> for Critic<T> {
         let phi = cp.basis.apply(&h);
         let f_hat = x.w.tr_mul(&phi); // (3.21)
         let slope = (cp.b * h).map(logistic_slope); // sigma'(hbar)
-        let critic = cp.p.component_mul(&err.r.map(logistic)) + x.rho; // R (3.20)
+                                                    // R (3.20)
+        let critic = cp.p.component_mul(&err.r.map(logistic)) + x.rho;
         let critic_term = slope
             .component_mul(&self.inv_mass)
             .component_mul(&cp.p)
@@ -245,8 +246,9 @@ impl<T: Real> Controller<T> for Critic<T> {
         let s = critic_term + err.r;
         let robust = self.robust(&s); // (3.28)
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
-        let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat); // (3.24)
-                                                                                            // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
+        // tau (3.24)
+        let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat);
+        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
         let mut w_dot = phi * s.transpose();
         let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
         w_dot.zip_apply(&x.w, |wd, w| *wd = gamma * *wd - leak * w);

@@ -31,9 +31,22 @@ impl<C: Controller<T>, T: Real> SampledController<C, T> {
         }
     }
 
-    /// One tick: the command to hold for the next period. Never fails, never allocates.
+    /// One tick from the sensors alone, as firmware runs it: the command to hold for the
+    /// next period. Never fails, never allocates.
     #[inline]
-    pub fn update(&mut self, m: &Measurement<T>, truth: &Truth<T>, s: &Setpoint<T>) -> Command<T> {
+    pub fn update(&mut self, m: &Measurement<T>, s: &Setpoint<T>) -> Command<T> {
+        self.update_with_truth(m, &Truth::unknown(), s)
+    }
+
+    /// One tick that also hands the controller what only a simulation knows (the true
+    /// `z` and friction, for the exact-model oracle and `z_source = "true"`).
+    #[inline]
+    pub fn update_with_truth(
+        &mut self,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        s: &Setpoint<T>,
+    ) -> Command<T> {
         let (cmd, rate) = self.controller.evaluate(&self.state, m, truth, s);
         self.state = self.state.axpy(self.period, &rate);
         cmd

@@ -1,13 +1,40 @@
 //! The plant block of Fig. 2: the gripper's six axes, each a mass ([`mass`]) driven by its
 //! torque against LuGre friction ([`friction`]) and, past its contact point, the object's
 //! stiffness ([`contact`]); [`gripper`] joins them into the six-axis right-hand side.
+//!
+//! [`Plant`] is what a control loop needs of any plant, gripcore's own ([`Simulated`]), a
+//! physics engine's or real hardware: read the sensors, advance under a held torque.
 
 pub mod contact;
 pub mod friction;
 pub mod gripper;
 pub mod mass;
+pub mod simulated;
 
 pub use contact::Contact;
 pub use friction::{Friction, FrictionModel, FrictionSign, LugreAxis};
 pub use gripper::{Gripper, PlantEval, PlantState};
 pub use mass::MassFormula;
+pub use simulated::Simulated;
+
+use crate::Vector6;
+
+/// What a plant's sensors read at an instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reading {
+    /// Position `q`, m.
+    pub q: Vector6,
+    /// Velocity `v`, m/s.
+    pub v: Vector6,
+    /// Contact force `lambda`, N.
+    pub lambda: Vector6,
+}
+
+/// A plant a control loop drives: it gives `q, v, lambda`, and moves on under a torque
+/// held for `dt` seconds (a zero-order hold).
+pub trait Plant {
+    /// The sensors now.
+    fn read(&self) -> Reading;
+    /// Advance `dt` seconds holding `tau`.
+    fn step(&mut self, tau: &Vector6, dt: f64);
+}

@@ -238,7 +238,7 @@ impl<C: Controller> ClosedLoop<C> {
             true => {
                 let cmd = self
                     .controller
-                    .update(&s.measurement, &s.truth, &s.setpoint);
+                    .update_with_truth(&s.measurement, &s.truth, &s.setpoint);
                 let hs = h / f64::from(self.sim.substeps);
                 let mut y = x;
                 let mut k1 = self.plant_rate(t, &x, &s.plant, &cmd.tau, draw);
