@@ -6,16 +6,32 @@
 //! Neural Network-Based Object Grasping Control Using a Three-Finger Gripper*.
 //!
 //! Equation numbers in the documentation are the paper's. Where gripcore departs from the
-//! printed paper (the errata E1-E8 of the design document) a switch keeps the printed
-//! variant runnable.
+//! printed paper (the errata of the design document) a switch keeps the printed variant
+//! runnable.
+//!
+//! ## Layout: the block diagram (Fig. 2 of the paper)
+//!
+//! - [`config`]: the one schema (every field's name, default, unit, rule, description;
+//!   every enum's words) and [`Config::validate`], which checks every rule once and gives
+//!   each block its own parameters.
+//! - [`plant`]: mass (3.7a), LuGre friction, contact, the six-axis gripper, and the
+//!   [`plant::Plant`] trait any plant implements.
+//! - [`control`]: the [`control::Controller`] trait and its signals; the position loop,
+//!   the force loop, the critic (NN, critic signal, robust term) and its observer; the laws
+//!   pd, pid, exact and critic, built and dispatched by [`control::ControllerParams`]; the
+//!   fixed-rate wrapper firmware calls.
+//! - [`sim`]: reference, disturbance and noise, the closed loop with its public
+//!   [`sim::ClosedLoop::step`], switch location, [`sim::run()`], metrics, log, warnings.
+//! - [`error`] and [`integrate`] (RK4) at the root.
+//!
+//! Dependencies point down the list only: no block reaches back into the configuration.
 //!
 //! ## Simulating
 //!
 //! ```
 //! use gripcore::control::ControllerKind;
-//! use gripcore::{Config, Params};
 //! use gripcore::sim::ClosedLoop;
-//! use gripcore::control::pd::Pd;
+//! use gripcore::Config;
 //!
 //! let mut cfg = Config::default();
 //! cfg.controller.kind = ControllerKind::Pd;
@@ -26,26 +42,35 @@
 //! let outcome = sim.run(&mut sink, || true);
 //! assert!(outcome.divergence.is_none());
 //! assert!(outcome.metrics.max_tracking_error < 0.05);
+//!
+//! // Or any controller the config names, stepped by hand: `run` is a loop over `step`.
+//! cfg.controller.kind = ControllerKind::Critic;
+//! let params = cfg.validate().unwrap();
+//! let mut sim = ClosedLoop::new(&params, params.controller().critic());
+//! while let gripcore::sim::Step::Advanced(sample) = sim.step() {
+//!     assert!(sample.command.tau.iter().all(|x| x.is_finite()));
+//! }
+//! assert_eq!(sim.taken, params.sim().steps);
 //! ```
 //!
 //! ## Embedding gripcore
 //!
 //! Depend on the crate with `default-features = false`: it is then `no_std` (nalgebra
 //! fixed-size types, `libm` for the elementary functions) and has no heap at all; the
-//! `std` feature only adds the heap-backed [`log::Log`]. Validate the parameters once with
-//! [`params::Params::new`]; build the controller once; then every tick read the sensors
-//! and call [`control::sampled::SampledController::update`], which returns the torque to
-//! hold until the next tick and its parts. No sensor measures the LuGre state `z`, so an
-//! embedded critic ([`control::critic::Critic::embedded`]) takes it from its observer,
-//! and the loop passes [`control::Truth::unknown`]. The controllers compute in `f64` or, after `.cast::<f32>()`,
-//! in `f32`.
+//! `std` feature only adds the heap-backed [`sim::log::Log`]. Validate the parameters
+//! once with [`Config::validate`]; build the controller once from its own block's
+//! parameters ([`control::ControllerParams`]); then every tick read the sensors and call
+//! [`control::sampled::SampledController::update`] with the measurement and the setpoint,
+//! which returns the torque to hold until the next tick and its parts. No sensor measures
+//! the LuGre state `z`, so an embedded critic ([`control::critic::Critic::embedded`])
+//! takes it from its observer. The controllers compute in `f64` or, after
+//! `.cast::<f32>()`, in `f32`.
 //!
 //! ```
-//! use gripcore::control::critic::{Critic, ZSource};
+//! use gripcore::control::critic::ZSource;
 //! use gripcore::control::sampled::SampledController;
-//! use gripcore::control::{ControllerKind, Measurement, Setpoint, Truth};
-//! use gripcore::{Config, Params};
-//! use gripcore::Vec6;
+//! use gripcore::control::{ControllerKind, Measurement, Setpoint};
+//! use gripcore::{Config, Vec6};
 //!
 //! let mut cfg = Config::default();
 //! cfg.controller.kind = ControllerKind::Critic;

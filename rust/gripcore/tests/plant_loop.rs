@@ -52,7 +52,11 @@ fn a_loop_of_plant_and_controller_is_the_sampled_closed_loop() {
     }
     assert_eq!(ticks, 11_000);
     // Every finger reached the object, so the comparison crossed the contact switch.
-    assert!(plant.read().lambda.iter().all(|&l| l > 0.0), "{:?}", plant.read().lambda);
+    assert!(
+        plant.read().lambda.iter().all(|&l| l > 0.0),
+        "{:?}",
+        plant.read().lambda
+    );
 }
 
 /// `run` is a loop over `step`: the same samples, logged every `log_every` steps.
