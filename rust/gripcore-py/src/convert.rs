@@ -227,7 +227,12 @@ fn unknown_key(
         .iter()
         .find(|f| f.to_lowercase() == lower)
         .map(|f| local(f))
-        .or_else(|| others.iter().find(|(n, _)| *n == key).map(|(_, p)| p.to_string()))
+        .or_else(|| {
+            others
+                .iter()
+                .find(|(n, _)| *n == key)
+                .map(|(_, p)| p.to_string())
+        })
         .or_else(|| closest(key, here.iter().copied()).map(local));
     let hint = match suggestion {
         Some(_) => hint(suggestion),
