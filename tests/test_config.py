@@ -143,7 +143,7 @@ def test_per_axis_list_of_length_5(base, build):
         "section": lambda: gripcore.config.ContactConfig(ks=five),
     }
     msg = _raises(fns[build])
-    assert "contact.ks" in msg and "6" in msg and "5 values" in msg
+    assert "contact.ks" in msg and "a list of 6 numbers" in msg and msg.count("300.0") == 5
 
 
 def test_per_axis_list_of_length_5_in_the_core():
@@ -176,19 +176,23 @@ def test_string_where_number_goes_in_the_core():
 
 
 @pytest.mark.parametrize(
-    "B, needle",
+    "B, lengths",
     [
-        ([[0.0] * 24] * 5, "5 rows"),
-        ([[0.0] * 24] * 7, "7 rows"),
-        ([[0.0] * 23] * 6, "controller.B[0]"),
-        ([[0.0] * 24] * 5 + [[0.0] * 25], "controller.B[5]"),
-        (np.zeros((24, 6)), "24 rows"),
-        (1.0, "6x24"),
+        ([[0.0] * 24] * 5, [5]),  # the lengths of the offending values: 5 rows
+        ([[0.0] * 24] * 7, [7]),
+        ([[0.0] * 23] * 6, [23] * 6),  # every row of 23
+        ([[0.0] * 24] * 5 + [[0.0] * 25], [25]),  # the last row
+        (np.zeros((24, 6)), [24]),
+        (1.0, [None]),
     ],
 )
-def test_B_of_the_wrong_shape(base, B, needle):
-    msg = _raises(lambda: base.replace("controller.B", B))
-    assert "controller.B" in msg and needle in msg
+def test_B_of_the_wrong_shape(base, B, lengths):
+    with pytest.raises(ConfigError) as info:
+        base.replace("controller.B", B)
+    assert "controller.B must be a 6 x 24 matrix" in str(info.value)
+    errors = info.value.errors
+    assert [e["field"] for e in errors] == ["controller.B"] * len(lengths)
+    assert [len(e["value"]) if isinstance(e["value"], list) else None for e in errors] == lengths
 
 
 def test_B_of_the_right_shape_is_accepted_and_used():
@@ -204,12 +208,12 @@ def test_B_of_the_right_shape_is_accepted_and_used():
 
 def test_B_wrong_shape_in_the_core():
     msg = _raises(lambda: gripcore._core.simulate({"controller": {"B": [[0.0] * 23] * 6}}))
-    assert "controller.B[0]" in msg and "24" in msg
+    assert msg.startswith("6 errors: controller.B must be a 6 x 24 matrix") and "; and 1 more" in msg
 
 
 def test_section_of_the_wrong_type():
     msg = _raises(lambda: Config.from_dict({"sim": 3}))
-    assert "[sim]" in msg
+    assert msg == "sim must be a table (dict) of fields, got 3"
     msg = _raises(lambda: Config(sim=3))
     assert "sim" in msg
 
@@ -444,4 +448,7 @@ def test_config_error_pickles_across_processes():
         gripcore.simulate({"friction": {"sigma0": -1.0}})
     back = pickle.loads(pickle.dumps(info.value))
     assert type(back) is gripcore.ConfigError
-    assert str(back) == str(info.value) == "friction.sigma0[0] must be > 0, got -1.0"
+    assert str(back) == str(info.value) == "friction.sigma0 must be > 0, got -1.0"
+    assert back.errors == info.value.errors == [
+        {"field": "friction.sigma0", "index": None, "axis": None, "value": -1.0, "rule": "must be > 0"}
+    ]

@@ -452,7 +452,7 @@ def test_simulate_many_names_the_bad_config_and_rejects_zero_threads():
         gripcore.simulate_many([ok], threads=0)
 
 
-# ------------------------------------------------------------------------ known defects
+# ------------------------------------------------------------------------ fixed defects
 
 
 @pytest.mark.parametrize(

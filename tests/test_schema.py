@@ -113,6 +113,9 @@ def test_section_docstrings_come_from_the_schema():
 
 def test_replace_with_a_bad_value_raises_at_once():
     e = _error(lambda: Config().replace("controller.Kv", -1.0))
+    assert str(e) == "controller.Kv must be >= 0, got -1.0"  # one number: all axes
+    assert e.errors == [_entry("controller.Kv", None, None, -1.0, "must be >= 0")]
+    e = _error(lambda: Config().replace("controller.Kv", [-1.0, 20, 20, 20, 20, 20]))
     assert str(e) == "controller.Kv[0] (x1) must be >= 0, got -1.0"
     assert e.errors == [_entry("controller.Kv", 0, "x1", -1.0, "must be >= 0")]
 
@@ -128,7 +131,7 @@ def test_replace_with_a_bad_value_raises_at_once():
 ])
 def test_every_way_of_building_validates(build):
     e = _error(build)
-    assert e.errors == [_entry("controller.Kv", 0, "x1", -1.0, "must be >= 0")]
+    assert e.errors == [_entry("controller.Kv", None, None, -1.0, "must be >= 0")]
 
 
 def test_from_toml_names_the_file_and_keeps_the_errors(tmp_path):
@@ -239,5 +242,5 @@ def test_sweep_reports_a_bad_point_before_running_anything(monkeypatch):
     monkeypatch.setattr(gripcore.study.executors, "simulate_many", lambda *a, **k: calls.append(a))
     e = _error(lambda: gripcore.sweep(Config(), {"controller.Kv": [10.0, -1.0]}, progress=False))
     assert calls == []
-    assert str(e).startswith("sweep point 1 (controller.Kv=-1.0): controller.Kv[0] (x1)")
-    assert e.errors == [_entry("controller.Kv", 0, "x1", -1.0, "must be >= 0")]
+    assert str(e) == "sweep point 1 (controller.Kv=-1.0): controller.Kv must be >= 0, got -1.0"
+    assert e.errors == [_entry("controller.Kv", None, None, -1.0, "must be >= 0")]

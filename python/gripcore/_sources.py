@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Mapping, Union
+from typing import Any, Mapping, Union, cast
 
 from .config import Config
 from .paper import presets
@@ -36,4 +36,4 @@ def coerce_config(x: ConfigLike) -> Config:
         if not p.exists():
             raise FileNotFoundError(f"config file not found: {str(p)!r}")
         return Config.from_toml(p)
-    return Config.from_dict(x)  # the core says what is wrong with it
+    return Config.from_dict(cast(Any, x))  # not a config: the core says what is wrong

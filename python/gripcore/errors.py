@@ -29,7 +29,7 @@ def config_error(message: str, errors: Iterable[Mapping[str, Any]] = ()) -> Conf
     """A :class:`ConfigError` with ``message`` and ``.errors`` (for the errors that Python
     finds: a file that is not TOML, an unknown preset, a path that is not 'section.field')."""
     e = ConfigError(message)
-    e.errors = [dict(x) for x in errors]
+    e.errors = [dict(x) for x in errors]  # type: ignore[misc]
     return e
 
 

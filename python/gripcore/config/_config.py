@@ -5,14 +5,13 @@ from __future__ import annotations
 import dataclasses
 import os
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
 from .. import _core
 from ..errors import ConfigError, config_error, in_context, one_error
 from . import _toml
-from ._normalize import plain
 from ._schema import SCHEMA, FieldSpec, expand
-from ._sections import SECTION_CLASSES, Section, normalized
+from ._sections import SECTION_CLASSES, Section, for_core, normalized
 
 __all__ = ["Config"]
 
@@ -32,9 +31,7 @@ def _validated(data: Any) -> dict[str, Section]:
         else:
             stored[name] = normalized(name, value)
             sent[name] = (
-                {k: plain(v) for k, v in stored[name].items()}
-                if isinstance(stored[name], Mapping)
-                else stored[name]
+                for_core(name, stored[name]) if isinstance(stored[name], Mapping) else stored[name]
             )
     _core.validate(sent)
     out: dict[str, Section] = {}
@@ -55,7 +52,7 @@ def _unknown(path: str) -> ConfigError:
     """The core's error for a dotted path that names no field (with its did-you-mean)."""
     section, _, name = path.partition(".")
     try:
-        _core.validate({section: {name: None}} if name else {section: {}})
+        _core.validate({section: {name: 0}} if name else {section: {}})
     except ConfigError as e:
         return e
     return config_error(f"unknown key {path!r} in config", one_error(path, "unknown key"))
@@ -100,6 +97,10 @@ class Config:
     """
 
     __annotations__ = {}  # the section fields, from the schema: added below
+
+    if TYPE_CHECKING:  # the sections are fields made from the schema: Any to a type checker
+
+        def __getattr__(self, name: str) -> Any: ...
 
     def __post_init__(self) -> None:
         sections = _validated({name: getattr(self, name) for name in SECTION_CLASSES})

@@ -28,6 +28,8 @@ def _is_number(v: Any) -> bool:
 
 
 def _float(v: Any) -> Any:
+    if type(v) is float:
+        return v
     v = _scalar(v)
     if not _is_number(v):
         return v
@@ -56,12 +58,20 @@ def _sequence(v: Any) -> tuple[Any, ...] | None:
         return None
 
 
+def _floats(items: tuple[Any, ...]) -> tuple[Any, ...]:
+    if all(type(x) is float for x in items):
+        return items
+    return tuple(_float(x) for x in items)
+
+
 def _axis(v: Any) -> Any:
+    if type(v) is float:
+        return v
     v = _scalar(v)
     if _is_number(v):
         return _float(v)
     items = _sequence(v)
-    return v if items is None else tuple(_float(x) for x in items)
+    return v if items is None else _floats(items)
 
 
 def _matrix(v: Any) -> Any:
@@ -71,7 +81,7 @@ def _matrix(v: Any) -> Any:
     out = []
     for row in rows:
         items = _sequence(row)
-        out.append(row if items is None else tuple(_float(x) for x in items))
+        out.append(row if items is None else _floats(items))
     return tuple(out)
 
 
@@ -89,5 +99,7 @@ def normalize(entry: FieldSpec | None, v: Any) -> Any:
 def plain(v: Any) -> Any:
     """A stored value as the core reads it: tuples become lists (nested ones too)."""
     if isinstance(v, tuple):
-        return [plain(x) for x in v]
+        if any(isinstance(x, tuple) for x in v):
+            return [plain(x) for x in v]
+        return list(v)
     return v

@@ -20,7 +20,7 @@ from .. import _core
 from ._normalize import normalize, plain
 from ._schema import DEFAULTS, FIELDS, FieldSpec
 
-__all__ = ["SECTION_CLASSES", "AxisValue", "Matrix", "Section"]
+__all__ = ["SECTION_CLASSES", "AxisValue", "Matrix", "Section", "for_core", "normalized"]
 
 AxisValue = Union[float, Tuple[float, ...]]
 """A per-axis value: one float for all six axes, or a tuple of six floats."""
@@ -40,10 +40,10 @@ class Section:
     _specs: ClassVar[tuple[FieldSpec, ...]] = ()
 
     def __post_init__(self) -> None:
-        values = {e["name"]: normalize(e, getattr(self, e["name"])) for e in self._specs}
-        _core.validate({self._name: {k: plain(v) for k, v in values.items()}})
-        for k, v in values.items():
-            object.__setattr__(self, k, v)
+        values = normalized(self._name, {n: getattr(self, n) for n in self.field_names()})
+        _core.validate({self._name: for_core(self._name, values)})
+        for name, v in self._stored(values).items():
+            object.__setattr__(self, name, v)
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:
@@ -55,7 +55,7 @@ class Section:
         """The section from a mapping of its fields; missing fields take their defaults.
         Unknown keys and invalid values raise :class:`~gripcore.errors.ConfigError`."""
         values = normalized(cls._name, d)
-        _core.validate({cls._name: {k: plain(v) for k, v in values.items()}})
+        _core.validate({cls._name: for_core(cls._name, values) if isinstance(values, Mapping) else values})
         return cls._make(values)
 
     def to_dict(self) -> dict[str, Any]:
@@ -72,13 +72,21 @@ class Section:
         return {name: plain(getattr(self, name)) for name in self.field_names()}
 
     @classmethod
-    def _make(cls, values: Mapping[str, Any]) -> Section:
-        """An instance from values the core has validated (missing ones: defaults), with
-        no second validation."""
-        obj = object.__new__(cls)
+    def _stored(cls, values: Mapping[str, Any]) -> dict[str, Any]:
+        """Every field's value from values the core has accepted: a missing field, or a
+        ``None`` where the field is not optional, takes the default (as the core reads it)."""
+        defaults = _DEFAULT_VALUES[cls._name]
+        out = {}
         for e in cls._specs:
-            name = e["name"]
-            v = values[name] if name in values else _DEFAULT_VALUES[cls._name][name]
+            v = values.get(e["name"])
+            out[e["name"]] = defaults[e["name"]] if v is None and not e["optional"] else v
+        return out
+
+    @classmethod
+    def _make(cls, values: Mapping[str, Any]) -> Section:
+        """An instance from values the core has validated, with no second validation."""
+        obj = object.__new__(cls)
+        for name, v in cls._stored(values).items():
             object.__setattr__(obj, name, v)
         return obj
 
@@ -95,6 +103,13 @@ def normalized(section: str, d: Any) -> Any:
         return d
     specs = {e["name"]: e for e in FIELDS.get(section, ())}
     return {k: normalize(specs.get(k), v) for k, v in d.items()}
+
+
+def for_core(section: str, fields: Mapping[str, Any]) -> dict[str, Any]:
+    """Normalised fields as the core validates them: tuples as lists, and an unknown key's
+    ``None`` as 0, so that the core names the key (it reads ``None`` as "the default")."""
+    specs = {e["name"] for e in FIELDS.get(section, ())}
+    return {k: 0 if v is None and k not in specs else plain(v) for k, v in fields.items()}
 
 
 def _show(v: Any) -> str:
@@ -114,7 +129,8 @@ def _doc(section: str) -> str:
         default = _DEFAULT_VALUES[section][e["name"]]
         shown = f"derived from ``{e['derived']}``" if default is None else _show(default)
         unit = f" {e['unit']}" if e["unit"] else ""
-        lines.append(f"* ``{e['name']}`` = {shown}{unit}: {e['description']}; {e['rule']}")
+        rule = "one of " + " | ".join(f'"{w}"' for w in e["words"]) if e["words"] else e["rule"]
+        lines.append(f"* ``{e['name']}`` = {shown}{unit}: {e['description']}; {rule}")
     return "\n".join(lines) + "\n"
 
 

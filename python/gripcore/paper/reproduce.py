@@ -15,7 +15,7 @@ import time
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -152,11 +152,11 @@ def write_figures(outcome: Outcome, out: Path) -> list[Path]:
 # ---------------------------------------------------------------------------- report
 
 
-def _mm(x: float) -> str:
+def _mm(x: Any) -> str:
     return "n/a" if not np.isfinite(x) else f"{x * 1e3:.3g}"
 
 
-def _s(x: float) -> str:
+def _s(x: Any) -> str:
     return "never" if not np.isfinite(x) else f"{x:.3g}"
 
 

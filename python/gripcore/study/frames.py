@@ -65,7 +65,7 @@ def frame(
     point_idx = np.arange(n) // per
     cols: dict[str, Any] = {"point": point_idx}
     for f in fields:
-        vals = [column_value(points[p].get(f)) for p in point_idx]
+        vals = [column_value(points[int(p)].get(f)) for p in point_idx]
         if any(isinstance(v, list) for v in vals):  # a per-axis field: lists throughout
             vals = [v if isinstance(v, list) else [v] * N_AXES for v in vals]
             cols[f] = pd.Series(vals, dtype=object)
@@ -73,7 +73,7 @@ def frame(
             cols[f] = vals
     cols["run"] = np.arange(n) % per
     if seeds is None:
-        cols["seed"] = np.array([points[p].sim.seed for p in point_idx], dtype=np.uint64)
+        cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)
     else:
         cols["seed"] = np.array([seeds[i % per] for i in range(n)], dtype=np.uint64)
     divs = [rec["divergence"] for rec in records]

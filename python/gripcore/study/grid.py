@@ -104,7 +104,7 @@ def build_points(
     return out, [f for f in order if f in changed]
 
 
-def draw_seeds(runs: int, seed: Any) -> tuple[list[int], int | Sequence[int]]:
+def draw_seeds(runs: int, seed: Any) -> tuple[list[int], Any]:
     """``runs`` seeds from ``numpy.random.SeedSequence(seed)`` (one per Monte Carlo run),
     and the entropy they came from."""
     ss = np.random.SeedSequence(seed)
