@@ -269,3 +269,27 @@ def test_cli_draws_every_plot_kind(kind, tmp_path, capsys):
     assert code == 0, capsys.readouterr().err
     assert f"wrote {png}" in capsys.readouterr().out
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---------------------------------------------------------------- the stub is true
+
+
+def test_the_stub_declares_what_the_native_module_has():
+    tree = ast.parse((PACKAGE / "_core.pyi").read_text(encoding="utf-8"))
+    functions = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    classes = {n.name for n in tree.body if isinstance(n, ast.ClassDef)}
+    names = {t.id for n in tree.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
+    runtime = {n for n in dir(_core) if not n.startswith("_")}
+    assert functions | {"ConfigError"} == runtime == set(_core.__all__) - {"__version__"}
+    assert "ConfigError" in classes and "__version__" in names
+    for name in functions:
+        assert callable(getattr(_core, name)), name
+    # the TypedDicts name the keys the core gives
+    typed = {n.name: {s.target.id for s in n.body if isinstance(s, ast.AnnAssign)}
+             for n in tree.body if isinstance(n, ast.ClassDef)}
+    assert typed["SchemaEntry"] == set(_core.schema()[0])
+    out = _core.simulate({"sim": {"t_end": 0.01}})
+    assert typed["SimOutput"] == set(out)
+    with pytest.raises(_core.ConfigError) as info:
+        _core.validate({"controller": {"Kv": -1.0}})
+    assert typed["ErrorEntry"] == set(info.value.errors[0])

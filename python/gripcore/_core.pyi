@@ -26,10 +26,12 @@ class SchemaEntry(TypedDict):
     words: list[str] | None
 
 class ErrorEntry(TypedDict):
-    """One violation in :attr:`ConfigError.errors`."""
+    """One violation in :attr:`ConfigError.errors`: ``index`` is the axis (0..5) of a
+    per-axis value, ``[row, column]`` of a ``B`` entry (``axis`` then names the row's
+    axis), or None for the whole field; ``value`` is None for an unknown key."""
 
     field: str
-    index: int | list[int | None] | None
+    index: int | list[int] | None
     axis: str | None
     value: Any
     rule: str

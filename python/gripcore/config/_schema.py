@@ -11,7 +11,7 @@ from typing import Any, Mapping
 from .. import _core
 from .._axes import N_AXES
 
-__all__ = ["DEFAULTS", "FIELDS", "SCHEMA", "SECTIONS", "FieldSpec", "expand", "spec", "words"]
+__all__ = ["DEFAULTS", "FIELDS", "SCHEMA", "SECTIONS", "FieldSpec", "expand", "words"]
 
 FieldSpec = Mapping[str, Any]
 """One schema entry: ``section``, ``name``, ``path``, ``kind`` (``"float"``, ``"axis"``,
@@ -33,11 +33,6 @@ _BY_PATH: dict[str, FieldSpec] = {e["path"]: e for e in SCHEMA}
 
 DEFAULTS: dict[str, dict[str, Any]] = _core.default_config()
 """The core's defaults as a nested dict (``gripcore._core.default_config()``)."""
-
-
-def spec(path: str) -> FieldSpec | None:
-    """The schema entry of ``"section.field"``, or None when there is no such field."""
-    return _BY_PATH.get(path)
 
 
 def words(path: str) -> tuple[str, ...]:

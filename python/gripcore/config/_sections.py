@@ -6,7 +6,7 @@ core's (``gripcore._core.schema()``, ``gripcore._core.default_config()``); their
 list each field's default, unit, description and rule. They live in this module's namespace
 under their own names, so they pickle.
 
-A section built on its own (``ContactConfig(ks=300.0)``) is validated by the core, the other
+A section built on its own (``ContactConfig(ks=250.0)``) is validated by the core, the other
 sections taking their defaults; inside a :class:`~gripcore.config.Config` the whole config
 is validated at once.
 """
