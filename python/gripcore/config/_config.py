@@ -103,7 +103,10 @@ class Config:
         def __getattr__(self, name: str) -> Any: ...
 
     def __post_init__(self) -> None:
-        sections = _validated({name: getattr(self, name) for name in SECTION_CLASSES})
+        given = {name: getattr(self, name) for name in SECTION_CLASSES}
+        if all(v is cls._default() for v, cls in zip(given.values(), SECTION_CLASSES.values())):
+            return  # Config(): the core's defaults, checked once on import
+        sections = _validated(given)
         for name, section in sections.items():
             object.__setattr__(self, name, section)
 
@@ -244,3 +247,4 @@ Config.__module__ = "gripcore.config"
 del _name, _cls
 
 _DEFAULT = Config._of({name: cls._default() for name, cls in SECTION_CLASSES.items()})
+_DEFAULT.validate()
