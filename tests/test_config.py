@@ -189,10 +189,15 @@ def test_string_where_number_goes_in_the_core():
 def test_B_of_the_wrong_shape(base, B, lengths):
     with pytest.raises(ConfigError) as info:
         base.replace("controller.B", B)
-    assert "controller.B must be a 6 x 24 matrix" in str(info.value)
+    msg = str(info.value)
+    assert "controller.B must be a 6 x 24 matrix" in msg or "must be a row of 24 numbers" in msg
     errors = info.value.errors
     assert [e["field"] for e in errors] == ["controller.B"] * len(lengths)
     assert [len(e["value"]) if isinstance(e["value"], list) else None for e in errors] == lengths
+    # A row of the wrong length is named by its index and axis.
+    for e in errors:
+        if e["rule"] == "must be a row of 24 numbers":
+            assert isinstance(e["index"], int) and e["axis"] == ("x1", "y1", "x2", "y2", "x3", "y3")[e["index"]]
 
 
 def test_B_of_the_right_shape_is_accepted_and_used():
@@ -208,7 +213,8 @@ def test_B_of_the_right_shape_is_accepted_and_used():
 
 def test_B_wrong_shape_in_the_core():
     msg = _raises(lambda: gripcore._core.simulate({"controller": {"B": [[0.0] * 23] * 6}}))
-    assert msg.startswith("6 errors: controller.B must be a 6 x 24 matrix") and "; and 1 more" in msg
+    assert msg.startswith("6 errors: controller.B[0] (x1) must be a row of 24 numbers")
+    assert "; and 1 more" in msg
 
 
 def test_section_of_the_wrong_type():

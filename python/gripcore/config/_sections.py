@@ -129,8 +129,7 @@ def _doc(section: str) -> str:
         default = _DEFAULT_VALUES[section][e["name"]]
         shown = f"derived from ``{e['derived']}``" if default is None else _show(default)
         unit = f" {e['unit']}" if e["unit"] else ""
-        rule = "one of " + " | ".join(f'"{w}"' for w in e["words"]) if e["words"] else e["rule"]
-        lines.append(f"* ``{e['name']}`` = {shown}{unit}: {e['description']}; {rule}")
+        lines.append(f"* ``{e['name']}`` = {shown}{unit}: {e['description']}; {e['rule']}")
     return "\n".join(lines) + "\n"
 
 

@@ -47,7 +47,8 @@ impl Reader<'_> {
         let n = v.extract::<u64>().ok().or_else(|| {
             v.extract::<f64>()
                 .ok()
-                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= u64::MAX as f64)
+                // 2^64 itself is out of range (u64::MAX rounds up to it as a float).
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x < 18_446_744_073_709_551_616.0)
                 .map(|x| x as u64)
         });
         if n.is_none() {
@@ -67,6 +68,17 @@ impl Reader<'_> {
         len: usize,
         rule: &str,
     ) -> Option<Vec<Bound<'py, PyAny>>> {
+        self.items_at(None, v, len, rule)
+    }
+
+    /// The items of a sequence at `index` of its field.
+    fn items_at<'py>(
+        &mut self,
+        index: Option<Index>,
+        v: &Bound<'py, PyAny>,
+        len: usize,
+        rule: &str,
+    ) -> Option<Vec<Bound<'py, PyAny>>> {
         let items = if v.is_instance_of::<PyString>() || v.is_instance_of::<PyDict>() {
             None
         } else {
@@ -77,7 +89,7 @@ impl Reader<'_> {
         match items {
             Some(items) if items.len() == len => Some(items),
             _ => {
-                self.fail(None, v, rule);
+                self.fail(index, v, rule);
                 None
             }
         }
@@ -108,7 +120,8 @@ impl Reader<'_> {
         let mut out = DesignMatrix::zeros();
         let mut ok = true;
         for (i, row) in rows.iter().enumerate() {
-            let Some(cols) = self.items(row, cols_n, rule) else {
+            let row_rule = "must be a row of 24 numbers";
+            let Some(cols) = self.items_at(Some(Index::Axis(i)), row, cols_n, row_rule) else {
                 ok = false;
                 continue;
             };
@@ -125,8 +138,16 @@ impl Reader<'_> {
         ok.then_some(out)
     }
 
-    /// Read `v` into `slot` by the slot's kind; the slot keeps its value on error.
+    /// Read `v` into `slot` by the slot's kind; the slot keeps its value on error. Only an
+    /// optional field takes None (its derived default).
     fn read(&mut self, slot: FieldMut<'_>, v: &Bound<'_, PyAny>) {
+        if v.is_none() {
+            match slot {
+                FieldMut::OptionalAxis(x) => *x = None,
+                _ => self.fail(None, v, "must be given (only an optional field takes None)"),
+            }
+            return;
+        }
         match slot {
             FieldMut::Float(x) => {
                 if let Some(n) = self.number(None, v) {
@@ -197,9 +218,6 @@ fn read_section(
     };
     for (k, v) in table.iter() {
         let key = key_of(&k);
-        if v.is_none() {
-            continue; // None: the field's default
-        }
         match section.get_mut(&key) {
             Some(slot) => Reader {
                 path: format!("{name}.{key}"),
@@ -268,7 +286,7 @@ fn config_from_dict(cfg: &Bound<'_, PyAny>) -> (Config, Vec<Violation>) {
             errors.push(Violation::bare(&name, "is not a section", message));
         } else if let Ok(table) = v.cast::<PyDict>() {
             read_section(&mut c, &name, table, &mut errors);
-        } else if !v.is_none() {
+        } else {
             errors.push(Violation::new(
                 &name,
                 None,

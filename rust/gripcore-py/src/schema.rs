@@ -1,7 +1,8 @@
 //! The core's schema for Python: every field with its kind, shape, default, unit, rule,
 //! description and words, and the defaults as a nested dict.
 
-use gripcore::config::schema::{FieldRef, Kind};
+use gripcore::config::schema::{Field, FieldRef, Kind, Rule};
+use gripcore::config::words::UnknownWord;
 use gripcore::config::DERIVED;
 use gripcore::Config;
 use pyo3::prelude::*;
@@ -43,6 +44,16 @@ fn kind_name(kind: Kind) -> (&'static str, Vec<usize>, bool) {
     }
 }
 
+/// The rule as it follows the field's name: for words, the words; for integers, their
+/// range.
+fn rule_text(f: &Field) -> String {
+    match (f.kind, f.rule) {
+        (Kind::Word(words), _) => UnknownWord { words }.to_string(),
+        (Kind::Int, Rule::Finite) => "must be a non-negative integer".into(),
+        (_, rule) => rule.text().into(),
+    }
+}
+
 /// Every field of the schema, in TOML order.
 #[pyfunction]
 pub fn schema(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
@@ -67,7 +78,7 @@ pub fn schema(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
             d.set_item("derived", derived)?;
             d.set_item("unit", f.unit)?;
             d.set_item("description", f.description)?;
-            d.set_item("rule", f.rule.text())?;
+            d.set_item("rule", rule_text(f))?;
             let words = match f.kind {
                 Kind::Word(w) => Some(w.to_vec()),
                 _ => None,
