@@ -4,6 +4,7 @@
 
 mod convert;
 mod errors;
+mod memory;
 mod output;
 mod schema;
 
@@ -14,7 +15,7 @@ use std::time::Duration;
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, Params};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
 use rayon::prelude::*;
 
 use errors::{config_error, ConfigError, Violation};
@@ -32,59 +33,145 @@ fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
     Run { log, outcome }
 }
 
-/// A validated run: parameters, the warnings they deserve, and its preallocated log.
+/// Set by an `atexit` hook when the interpreter starts to shut down: from then on no run
+/// touches Python again (a poll after finalization would panic in PyO3).
+static EXITING: AtomicBool = AtomicBool::new(false);
+
+/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
+/// `Some(err)` to stop with that error. Once the interpreter is shutting down it never
+/// attaches again: the calling thread parks for good (the process is exiting; returning
+/// would make the run re-attach to a finalized interpreter).
+fn poll_signals() -> Option<PyErr> {
+    if EXITING.load(Ordering::Acquire) {
+        park_forever();
+    }
+    match Python::try_attach(|py| py.check_signals()) {
+        Some(Ok(())) => None,
+        Some(Err(e)) => Some(e),
+        None => park_forever(),
+    }
+}
+
+/// Never return (the interpreter is gone or going; the process exits around us).
+fn park_forever() -> ! {
+    loop {
+        std::thread::park();
+    }
+}
+
+/// Marks the interpreter as exiting (registered with `atexit` when the module loads).
+#[pyfunction]
+fn _at_exit() {
+    EXITING.store(true, Ordering::Release);
+}
+
+/// A validated run: parameters, the warnings they deserve, and the size of its log.
+struct Checked {
+    params: Params,
+    warnings: Vec<String>,
+    samples: usize,
+}
+
+/// A validated run with its preallocated log.
 struct Prepared {
     params: Params,
     warnings: Vec<String>,
     log: Log,
 }
 
-/// Validate a config dict into core parameters and allocate the run's log; every
-/// violation is reported, prefixed by `prefix` (`configs[3]: `).
-fn prepare(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Prepared> {
+/// The `ConfigError` for logs that do not fit: it names `sim.log_every` and the size.
+fn too_large(py: Python<'_>, what: &str, bytes: f64, limit: &str, prefix: &str) -> PyErr {
+    let rule = format!(
+        "is too small for this run: {what} would need {:.3} GB, more than {limit}; raise \
+         sim.log_every or shorten sim.t_end",
+        bytes / 1e9
+    );
+    let message = format!("sim.log_every {rule}");
+    config_error(
+        py,
+        &[Violation::bare("sim.log_every", &rule, message)],
+        prefix,
+    )
+}
+
+/// Validate a config dict into core parameters; every violation is reported, prefixed by
+/// `prefix` (`configs[3]: `).
+fn check(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Checked> {
     let params = convert::params_from_dict(py, cfg)?
         .map_err(|violations| config_error(py, &violations, prefix))?;
     let warnings = gripcore::sim::warnings::warnings(&params)
         .map(|w| w.to_string())
         .collect();
-    let n = params.sim().log_len();
-    let log = Log::try_with_capacity(n).map_err(|_| {
-        let rule = format!(
-            "is too small for this run: its log of {n} samples would need {:.3} GB, more than \
-             can be allocated; raise sim.log_every or shorten sim.t_end",
-            Log::bytes_for(n) / 1e9
-        );
-        let message = format!("sim.log_every {rule}");
-        config_error(
-            py,
-            &[Violation::bare("sim.log_every", &rule, message)],
-            prefix,
-        )
-    })?;
-    Ok(Prepared {
+    let samples = params.sim().log_len();
+    Ok(Checked {
         params,
         warnings,
-        log,
+        samples,
     })
+}
+
+/// Check the logs of `runs` (all allocated at once) against the machine's available
+/// memory, then allocate each; an error names the run (`configs[i]: `) whose log does not
+/// fit, or the batch.
+fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Prepared>> {
+    let prefix = |i: usize| {
+        if batch {
+            format!("configs[{i}]: ")
+        } else {
+            String::new()
+        }
+    };
+    if let Some(available) = memory::available_bytes() {
+        let limit = format!("the {:.3} GB of memory available", available / 1e9);
+        let mut total = 0.0;
+        for (i, r) in runs.iter().enumerate() {
+            let bytes = Log::bytes_for(r.samples);
+            let what = format!("its log of {} samples", r.samples);
+            if bytes > available {
+                return Err(too_large(py, &what, bytes, &limit, &prefix(i)));
+            }
+            total += bytes;
+        }
+        if total > available {
+            let what = format!("the logs of these {} runs together", runs.len());
+            return Err(too_large(py, &what, total, &limit, ""));
+        }
+    }
+    let mut out = Vec::with_capacity(runs.len());
+    for (i, r) in runs.into_iter().enumerate() {
+        let n = r.samples;
+        let log = Log::try_with_capacity(n).map_err(|_| {
+            let what = format!("its log of {n} samples");
+            too_large(py, &what, Log::bytes_for(n), "can be allocated", &prefix(i))
+        })?;
+        out.push(Prepared {
+            params: r.params,
+            warnings: r.warnings,
+            log,
+        });
+    }
+    Ok(out)
 }
 
 /// Run one simulation. The GIL is released for the run; Ctrl-C is polled while it goes.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let Prepared {
+    let checked = check(py, cfg, "")?;
+    let Some(Prepared {
         params,
         warnings,
         log,
-    } = prepare(py, cfg, "")?;
+    }) = allocate(py, vec![checked], false)?.pop()
+    else {
+        return Err(pyo3::exceptions::PyRuntimeError::new_err("no run prepared"));
+    };
     let mut interrupt: Option<PyErr> = None;
     let run = py.detach(|| {
-        run(&params, log, || {
-            match Python::attach(|py| py.check_signals()) {
-                Ok(()) => true,
-                Err(e) => {
-                    interrupt = Some(e);
-                    false
-                }
+        run(&params, log, || match poll_signals() {
+            None => true,
+            Some(e) => {
+                interrupt = Some(e);
+                false
             }
         })
     });
@@ -94,24 +181,58 @@ fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py
     output::to_dict(py, run, &warnings)
 }
 
+/// The worker count of a batch: no more than its runs, and no more than the cores unless
+/// asked for; `threads` must be a positive integer (not a bool) or None.
+fn worker_count(threads: Option<&Bound<'_, PyAny>>, runs: usize) -> PyResult<usize> {
+    let asked = match threads {
+        None => None,
+        Some(t) if t.is_none() => None,
+        Some(t) => {
+            let n = if t.is_instance_of::<PyBool>() {
+                None
+            } else {
+                t.extract::<i64>().ok()
+            };
+            match n {
+                Some(n) if n >= 1 => Some(usize::try_from(n).unwrap_or(usize::MAX)),
+                _ => {
+                    let shown = t.repr().map(|r| r.to_string()).unwrap_or_default();
+                    return Err(ConfigError::new_err(format!(
+                        "threads must be a positive integer or None, got {shown}"
+                    )));
+                }
+            }
+        }
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    Ok(asked.unwrap_or(cores).min(runs.max(1)))
+}
+
 /// Run many simulations in parallel on rayon's threads, the GIL released; results in
-/// input order, each identical to a single `simulate` of the same config.
+/// input order, each identical to a single `simulate` of the same config. At most one
+/// thread per run (and per core, unless `threads` asks for more).
 #[pyfunction]
 #[pyo3(signature = (cfgs, threads=None))]
 fn simulate_many<'py>(
     py: Python<'py>,
-    cfgs: Vec<Bound<'py, PyAny>>,
-    threads: Option<usize>,
+    cfgs: &Bound<'py, PyAny>,
+    threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let mut all = Vec::with_capacity(cfgs.len());
+    if !cfgs.is_instance_of::<PyList>() && !cfgs.is_instance_of::<PyTuple>() {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "expected a list of configs, got {}",
+            cfgs.get_type().name()?
+        )));
+    }
+    let cfgs: Vec<Bound<'py, PyAny>> = cfgs.extract()?;
+    let workers = worker_count(threads, cfgs.len())?;
+    let mut checked = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
-        all.push(prepare(py, c, &format!("configs[{i}]: "))?);
+        checked.push(check(py, c, &format!("configs[{i}]: "))?);
     }
-    if threads == Some(0) {
-        return Err(ConfigError::new_err("threads must be >= 1 or None, got 0"));
-    }
+    let all = allocate(py, checked, true)?;
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
+        .num_threads(workers)
         .build()
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     let stop = AtomicBool::new(false);
@@ -145,7 +266,7 @@ fn simulate_many<'py>(
             while let Err(RecvTimeoutError::Timeout) =
                 finished.recv_timeout(Duration::from_millis(20))
             {
-                if let Err(e) = Python::attach(|py| py.check_signals()) {
+                if let Some(e) = poll_signals() {
                     interrupt = Some(e);
                     stop.store(true, Ordering::Relaxed);
                 }
@@ -161,6 +282,29 @@ fn simulate_many<'py>(
     runs.into_iter()
         .map(|(r, w)| output::to_dict(py, r, &w))
         .collect()
+}
+
+/// The time grid and log a config gives, without running it: `steps`, `period` (s),
+/// `last_step` (s, shorter than `period` when `t_end` is not a whole number of periods),
+/// `substeps`, `end` (s), `samples` (logged), `log_bytes`, and `warnings`.
+#[pyfunction]
+fn plan<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let Checked {
+        params,
+        warnings,
+        samples,
+    } = check(py, cfg, "")?;
+    let s = params.sim();
+    let d = PyDict::new(py);
+    d.set_item("steps", s.steps)?;
+    d.set_item("period", s.period)?;
+    d.set_item("last_step", s.last)?;
+    d.set_item("substeps", s.substeps)?;
+    d.set_item("end", s.end)?;
+    d.set_item("samples", samples)?;
+    d.set_item("log_bytes", Log::bytes_for(samples))?;
+    d.set_item("warnings", warnings)?;
+    Ok(d)
 }
 
 /// Check a config dict against every rule of the core's schema; raises `ConfigError`
@@ -179,6 +323,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    // No run polls Python once the interpreter starts to exit.
+    let at_exit = wrap_pyfunction!(_at_exit, m)?;
+    m.py().import("atexit")?.call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -99,23 +99,48 @@ fn axis_masses(c: &Config, errors: &mut ConfigErrors) -> Vector6 {
     mass
 }
 
-/// Steps (or control periods) of the run, the time each advances, and the plant
-/// substeps per period.
-fn timing(c: &Config, errors: &mut ConfigErrors) -> (f64, f64, u32) {
+/// How near a whole number `t_end / step` must be to count as one (relative to the
+/// number of steps): closer than this, the run takes that many steps and ends on the
+/// grid; farther, it ends with one shorter step that lands on `t_end` exactly.
+pub const WHOLE_STEPS_TOLERANCE: f64 = 1e-9;
+
+/// The run's time grid: steps (or control periods), the time each advances, the length
+/// of the last one (shorter when `t_end` is not a whole number of them), the plant
+/// substeps per period, and the time the run ends.
+struct Timing {
+    steps: f64,
+    period: f64,
+    last: f64,
+    substeps: u32,
+    end: f64,
+}
+
+/// The time grid of `t_end`: never silently rounded. A `t_end` within
+/// [`WHOLE_STEPS_TOLERANCE`] of a whole number of steps takes that many; otherwise the
+/// whole steps that fit and one shorter last step that ends at `t_end` exactly.
+fn timing(c: &Config, errors: &mut ConfigErrors) -> Timing {
     let s = &c.sim;
-    let (period, substeps, steps, field) = match s.mode {
+    let (period, substeps, ratio, field) = match s.mode {
         Mode::Continuous => (
             s.dt,
             1,
-            libm::round(s.t_end / s.dt),
+            s.t_end / s.dt,
             "sim.t_end / sim.dt (number of steps)",
         ),
         Mode::Sampled => (
             1.0 / s.control_rate,
             s.substeps,
-            libm::round(s.t_end * s.control_rate),
+            s.t_end * s.control_rate,
             "sim.t_end * sim.control_rate (number of control periods)",
         ),
+    };
+    let whole = libm::round(ratio);
+    let exact = (ratio - whole).abs() <= WHOLE_STEPS_TOLERANCE * whole.max(1.0) && whole >= 1.0;
+    let (steps, last, end) = if exact {
+        (whole, period, whole * period)
+    } else {
+        let full = libm::floor(ratio);
+        (full + 1.0, s.t_end - full * period, s.t_end)
     };
     let rule = Rule::AtLeast {
         min: 1.0,
@@ -123,15 +148,22 @@ fn timing(c: &Config, errors: &mut ConfigErrors) -> (f64, f64, u32) {
     };
     // Only meaningful once its inputs are valid.
     let inputs_valid = s.t_end > 0.0 && s.dt > 0.0 && s.control_rate > 0.0;
-    if inputs_valid && !(rule.holds(steps) && steps <= MAX_STEPS) {
+    let last_valid = last.is_finite() && last > 0.0;
+    if inputs_valid && !(rule.holds(steps) && steps <= MAX_STEPS && last_valid) {
         errors.push(ConfigError {
             field,
             index: None,
-            value: steps,
+            value: ratio,
             rule: rule.text(),
         });
     }
-    (steps, period, substeps)
+    Timing {
+        steps,
+        period,
+        last,
+        substeps,
+        end,
+    }
 }
 
 fn lugre_axes(
@@ -173,7 +205,13 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
             }
         }
     }
-    let (steps, period, substeps) = timing(c, &mut errors);
+    let Timing {
+        steps,
+        period,
+        last,
+        substeps,
+        end,
+    } = timing(c, &mut errors);
     if !errors.is_empty() {
         return Err(errors);
     }
@@ -257,6 +295,8 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
             mode: c.sim.mode,
             steps: steps as u64,
             period,
+            last,
+            end,
             substeps,
             log_every: c.sim.log_every,
             seed: c.sim.seed,

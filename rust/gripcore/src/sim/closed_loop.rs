@@ -20,15 +20,27 @@ use crate::integrate::{rk4_with_k1, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
-/// The first non-finite value of a sample's command or `f(h)`, as a divergence at `t`.
-fn sample_divergence(t: f64, cmd: &Command, f_true: &Vector6) -> Option<Divergence> {
+/// The first non-finite value of a sample, as a divergence at its time: the command and
+/// its parts and `f_hat` (`tau`), `f(h)`, the weights' norm (`controller state`), the
+/// contact force and the setpoint. Every array a run returns is finite, or the run is a
+/// divergence.
+fn sample_divergence(r: &Record) -> Option<Divergence> {
     let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
-    let found = bad(&cmd.tau)
-        .or_else(|| bad(&cmd.f_hat))
+    let c = &r.command;
+    let found = bad(&c.tau)
+        .or_else(|| bad(&c.pd))
+        .or_else(|| bad(&c.nn))
+        .or_else(|| bad(&c.robust))
+        .or_else(|| bad(&c.force))
+        .or_else(|| bad(&c.f_hat))
         .map(|axis| (axis, Quantity::Torque))
-        .or_else(|| bad(f_true).map(|axis| (axis, Quantity::Model)));
+        .or_else(|| bad(&r.f_true).map(|axis| (axis, Quantity::Model)))
+        .or_else(|| (!r.weights_norm.is_finite()).then_some((0, Quantity::Controller)))
+        .or_else(|| bad(&r.force).map(|axis| (axis, Quantity::Position)))
+        .or_else(|| bad(&r.q_des).map(|axis| (axis, Quantity::Position)))
+        .or_else(|| bad(&r.v_des).map(|axis| (axis, Quantity::Velocity)));
     found.map(|(axis, quantity)| Divergence {
-        t,
+        t: r.t,
         axis,
         quantity,
         reason: Reason::NotFinite,
@@ -126,10 +138,11 @@ impl<C: Controller> ClosedLoop<C> {
         }
     }
 
-    /// Time of step `k`, s.
+    /// Time of step `k`, s (`k = steps`: the run's end, `t_end` exactly when the last
+    /// step is shorter).
     #[inline]
     pub(super) fn time(&self, k: u64) -> f64 {
-        k as f64 * self.sim.period
+        self.sim.time(k)
     }
 
     #[inline(always)]
@@ -208,9 +221,9 @@ impl<C: Controller> ClosedLoop<C> {
 
     /// Advance one step (or control period) from time `t`; returns the command applied at
     /// its start, with the sensed instant, so the caller can log and measure it.
-    fn advance(&mut self, t: f64, draw: &Draw) -> (Command, Sensed) {
+    fn advance(&mut self, k: u64, t: f64, draw: &Draw) -> (Command, Sensed) {
         let x = self.plant_state;
-        let h = self.sim.period;
+        let h = self.sim.step_length(k);
         let locate = self.sim.switches == Switches::Locate && !self.sim.is_sampled();
         let modes = self.modes_now(locate, t, &x.q);
         let s = self.sense(t, &x, draw, &modes);
@@ -236,9 +249,14 @@ impl<C: Controller> ClosedLoop<C> {
                 cmd
             }
             true => {
+                // The last period may be shorter (t_end not a whole number of them): the
+                // controller's Euler step is as long as the period it holds for.
+                let period = self.controller.period;
+                self.controller.period = h;
                 let cmd = self
                     .controller
                     .update_with_truth(&s.measurement, &s.truth, &s.setpoint);
+                self.controller.period = period;
                 let hs = h / f64::from(self.sim.substeps);
                 let mut y = x;
                 let mut k1 = self.plant_rate(t, &x, &s.plant, &cmd.tau, draw);
@@ -282,6 +300,14 @@ impl<C: Controller> ClosedLoop<C> {
                     .state
                     .first_non_finite()
                     .map(|i| (i % crate::AXES, Quantity::Controller))
+            })
+            .or_else(|| {
+                // Finite weights whose norm overflows are a divergence too.
+                let norm = self
+                    .controller
+                    .controller
+                    .weights_norm(&self.controller.state);
+                (!norm.is_finite()).then_some((0, Quantity::Controller))
             });
         found.map(|(axis, quantity)| {
             let finite = match quantity {
@@ -317,15 +343,10 @@ impl<C: Controller> ClosedLoop<C> {
         let (cmd, s) = if last {
             self.peek(t, &draw)
         } else {
-            self.advance(t, &draw)
+            self.advance(k, t, &draw)
         };
         let d = &s.setpoint.desired;
         let f_true = self.f_true(&x, &s.plant, d);
-        // A finite state can still give a non-finite command or f(h): stop before it
-        // reaches a sample.
-        if let Some(divergence) = sample_divergence(t, &cmd, &f_true) {
-            return Step::Diverged(None, divergence);
-        }
         let record = Record {
             t,
             q: x.q,
@@ -339,6 +360,11 @@ impl<C: Controller> ClosedLoop<C> {
             f_true,
             weights_norm,
         };
+        // A finite state can still give a non-finite command, f(h) or weights' norm (a
+        // sum of squares that overflows): stop before it reaches a sample.
+        if let Some(divergence) = sample_divergence(&record) {
+            return Step::Diverged(None, divergence);
+        }
         if last {
             return Step::Finished(record);
         }

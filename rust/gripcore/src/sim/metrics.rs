@@ -153,8 +153,23 @@ impl MetricsAccumulator {
     }
 
     /// The metrics so far.
+    ///
+    /// With no observation at all (a run that diverged at its first step) every measure
+    /// is NaN: nothing was measured, and nothing reads as perfect.
     pub fn metrics(&self) -> Metrics {
         let mut m = self.m;
+        if self.count == 0 {
+            let nan = f64::NAN;
+            m.rms_tracking_error = nan;
+            m.max_tracking_error = nan;
+            m.max_tracking_error_after_1s = nan;
+            m.settling_time = nan;
+            m.final_force_error = Vector6::repeat(nan);
+            m.force_overshoot = Vector6::repeat(nan);
+            m.max_penetration = nan;
+            m.rms_nn_error = nan;
+            return m;
+        }
         let n = (self.count.max(1) * crate::AXES as u64) as f64;
         m.rms_tracking_error = self.sum_e2.rms(n);
         m.rms_nn_error = self.sum_nn2.rms(n);
@@ -228,5 +243,15 @@ mod tests {
             m.rms_tracking_error
         );
         assert!((m.rms_nn_error / want - 1.0).abs() < 1e-12);
+    }
+
+    /// No observation (a divergence at the first step) measures nothing: NaN, not 0.
+    #[test]
+    fn metrics_of_nothing_are_nan_not_perfect() {
+        let m = MetricsAccumulator::new(0.01).metrics();
+        assert!(m.rms_tracking_error.is_nan() && m.max_tracking_error.is_nan());
+        assert!(m.settling_time.is_nan() && m.rms_nn_error.is_nan());
+        assert!(m.final_force_error.iter().all(|x| x.is_nan()));
+        assert!(!m.contact_made.iter().any(|&c| c));
     }
 }

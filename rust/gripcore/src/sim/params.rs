@@ -26,6 +26,12 @@ pub struct SimParams {
     pub steps: u64,
     /// Time advanced per step or period, s.
     pub period: f64,
+    /// Length of the last step or period, s: `period`, or shorter when `t_end` is not a
+    /// whole number of periods (the run then ends at `t_end` exactly).
+    pub last: f64,
+    /// The time the run ends, s: `steps * period` when `t_end` is a whole number of
+    /// periods, else `t_end` exactly.
+    pub end: f64,
     /// Plant RK4 steps per period (1 in continuous mode).
     pub substeps: u32,
     /// Log decimation.
@@ -37,9 +43,38 @@ pub struct SimParams {
 }
 
 impl SimParams {
-    /// Number of logged samples: `t = 0` and every `log_every`-th step after it.
+    /// Number of logged samples: `t = 0`, every `log_every`-th step after it, and the
+    /// last instant when it is not one of them.
     pub fn log_len(&self) -> usize {
-        (self.steps / u64::from(self.log_every)) as usize + 1
+        let every = u64::from(self.log_every);
+        let tail = u64::from(self.steps % every != 0);
+        (self.steps / every + 1 + tail) as usize
+    }
+
+    /// Time at the start of step `k` (`k = steps`: the end of the run), s.
+    #[inline]
+    pub fn time(&self, k: u64) -> f64 {
+        if k >= self.steps {
+            self.end
+        } else {
+            k as f64 * self.period
+        }
+    }
+
+    /// Length of step `k`, s: `period`, or `last` for the last step.
+    #[inline]
+    pub fn step_length(&self, k: u64) -> f64 {
+        if k + 1 == self.steps {
+            self.last
+        } else {
+            self.period
+        }
+    }
+
+    /// Whether the last step is shorter than the others (`t_end` not a whole number of
+    /// periods).
+    pub fn ends_short(&self) -> bool {
+        self.last != self.period
     }
 
     /// Whether the controller runs at its own rate (zero-order hold).

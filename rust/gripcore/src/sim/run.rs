@@ -28,7 +28,8 @@ pub struct Outcome {
 impl<C: Controller> ClosedLoop<C> {
     /// Run to the end (or until `keep_going` returns false, polled about every
     /// [`POLL_EVERY`] plant steps, or until the state, the command or `f(h)` stops being
-    /// finite), logging `t = 0` and every `log_every`-th step.
+    /// finite), logging `t = 0`, every `log_every`-th step and the last sample (the end,
+    /// or the last finite instant before a divergence).
     pub fn run<S: Sink>(&mut self, sink: &mut S, mut keep_going: impl FnMut() -> bool) -> Outcome {
         let mut acc = MetricsAccumulator::new(self.settling_band);
         let log_every = u64::from(self.sim.log_every);
@@ -55,7 +56,8 @@ impl<C: Controller> ClosedLoop<C> {
                     penetration: &self.plant.contact.penetration(&r.q),
                     nn_error: &(r.f_true - r.command.f_hat),
                 });
-                if k % log_every == 0 {
+                // The last sample is always logged, whether or not it falls on the grid.
+                if k % log_every == 0 || !more {
                     sink.record(r);
                 }
             }
