@@ -118,7 +118,10 @@ def test_run_diverged_exits_1_and_still_prints_partial_metrics(capsys):
     assert code == 1
     captured = capsys.readouterr()
     assert "diverged" in captured.err and "x1" in captured.err
-    assert "rms_tracking_error" in captured.out
+    # The partial metrics are on stderr, labelled: stdout holds no numbers that read as a
+    # result (before: on stdout, unlabelled).
+    assert "partial metrics" in captured.err and "rms_tracking_error" in captured.err
+    assert "rms_tracking_error" not in captured.out
     assert "large against the loop's fastest time constant" in captured.err
 
 

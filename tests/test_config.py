@@ -81,9 +81,12 @@ def test_sampled_substeps_zero(base):
     assert "sim.substeps" in msg and ">= 1" in msg
 
 
-def test_too_few_steps(base):
-    msg = _raises(lambda: gripcore.simulate(base.replace_many({"sim.t_end": 1e-4, "sim.dt": 1e-3})))
-    assert "sim.t_end" in msg and "sim.dt" in msg
+def test_a_dt_larger_than_t_end_takes_one_step_that_ends_at_t_end(base):
+    # Before: rounded to one whole step of dt, past t_end (or to none: an error).
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GripcoreWarning)
+        res = gripcore.simulate(base.replace_many({"sim.t_end": 1e-4, "sim.dt": 1e-3}))
+    assert res.t.tolist() == [0.0, 1e-4]
 
 
 @pytest.mark.parametrize(

@@ -232,13 +232,14 @@ def test_q0_equals_a_per_axis_reference_start(mode):
 
 
 @pytest.mark.parametrize("t_end, log_every, n, t_last", [
-    (1.001, 10, 101, 1.0),  # 1001 steps: the last one is not a multiple of 10
-    (1.0, 7, 1000 // 7 + 1, 0.994),
+    (1.001, 10, 102, 1.001),  # 1001 steps: 0, 10, ..., 1000, and the last one, 1001
+    (1.0, 7, 1000 // 7 + 2, 1.0),  # the last sample is logged though not a multiple of 7
     (1.0, 1000, 2, 1.0),
-    (1.0, 5000, 1, 0.0),  # only t = 0
+    (1.0, 5000, 2, 1.0),  # t = 0 and the end
 ])
 def test_log_length_when_steps_do_not_divide(t_end, log_every, n, t_last):
     res = run_quiet(gripcore.presets.paper_case2("pd").replace_many(
         {"sim.t_end": t_end, "sim.log_every": log_every}))
-    assert len(res) == n == round(t_end / 1e-3) // log_every + 1
+    steps = round(t_end / 1e-3)
+    assert len(res) == n == steps // log_every + 1 + (steps % log_every != 0)
     assert res.t[-1] == pytest.approx(t_last, abs=1e-12)

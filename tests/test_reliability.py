@@ -81,12 +81,16 @@ def _round_half_away(x: float) -> int:
 
 
 def _expected_len(cfg: gripcore.Config) -> int:
+    """The contract: ``t_end`` in whole steps (within 1e-9 of a whole number) or with one
+    shorter last step; ``t = 0``, every ``log_every``-th step and always the last."""
     s = cfg.sim
-    if s.mode == "sampled":
-        steps = _round_half_away(s.t_end * s.control_rate)
+    ratio = s.t_end * s.control_rate if s.mode == "sampled" else s.t_end / s.dt
+    whole = _round_half_away(ratio)
+    if whole >= 1 and abs(ratio - whole) <= 1e-9 * max(whole, 1):
+        steps = whole
     else:
-        steps = _round_half_away(s.t_end / s.dt)
-    return steps // s.log_every + 1
+        steps = math.floor(ratio) + 1
+    return steps // s.log_every + 1 + (steps % s.log_every != 0)
 
 
 CONFIG_ERROR_NAMES_SOMETHING = re.compile(r"\b(" + "|".join(SECTIONS) + r"|config|configs)\b")
@@ -644,11 +648,15 @@ def test_wrong_types_and_keys_name_the_field(d, path):
     assert path in str(info.value), str(info.value)
 
 
-def test_too_many_or_too_few_steps_are_config_errors():
-    for sim in ({"t_end": 1e-6}, {"t_end": 1e9, "dt": 1e-4},
-                {"t_end": 1e-6, "mode": "sampled"}):
-        with pytest.raises(gripcore.ConfigError, match=r"sim\.t_end"):
-            gripcore.simulate({"sim": sim})
+def test_too_many_steps_are_config_errors_and_a_short_t_end_one_step():
+    with pytest.raises(gripcore.ConfigError, match=r"sim\.t_end"):
+        gripcore.simulate({"sim": {"t_end": 1e9, "dt": 1e-4}})
+    # A t_end shorter than one step is one shorter step ending at t_end.
+    for sim in ({"t_end": 1e-6}, {"t_end": 1e-6, "mode": "sampled"}):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", gripcore.GripcoreWarning)
+            res = gripcore.simulate({"sim": sim})
+        assert res.t.tolist() == [0.0, 1e-6]
 
 
 # ------------------------------------------------------------------------ 3. reproducibility

@@ -239,7 +239,7 @@ def test_shapes_are_normalised_and_rules_left_to_the_core():
 def test_sweep_reports_a_bad_point_before_running_anything(monkeypatch):
     pytest.importorskip("pandas")
     calls = []
-    monkeypatch.setattr(gripcore.study.executors, "simulate_many", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(gripcore.study.executors, "run_many", lambda *a, **k: calls.append(a))
     e = _error(lambda: gripcore.sweep(Config(), {"controller.Kv": [10.0, -1.0]}, progress=False))
     assert calls == []
     assert str(e) == "sweep point 1 (controller.Kv=-1.0): controller.Kv must be >= 0, got -1.0"

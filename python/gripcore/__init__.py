@@ -24,7 +24,7 @@ import sys
 from . import plot
 from ._version import __version__
 from .config import Config
-from .errors import ConfigError, GripcoreWarning, SimulationDiverged
+from .errors import ConfigError, GripcoreWarning, ResultFileError, SimulationDiverged
 from .paper import presets
 from .result import Result, load
 from .simulate import simulate, simulate_many
@@ -38,6 +38,7 @@ __all__ = [
     "ConfigError",
     "GripcoreWarning",
     "Result",
+    "ResultFileError",
     "SimulationDiverged",
     "SweepResult",
     "__version__",

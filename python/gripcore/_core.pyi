@@ -107,12 +107,43 @@ def simulate(cfg: dict[str, Any]) -> SimOutput:
         ConfigError: as :func:`validate`.
     """
 
-def simulate_many(cfgs: list[dict[str, Any]], threads: int | None = None) -> list[SimOutput]:
+def simulate_many(
+    cfgs: list[dict[str, Any]] | tuple[dict[str, Any], ...], threads: int | None = None
+) -> list[SimOutput]:
     """Run several simulations in parallel on ``threads`` worker threads (``None``: one
-    per core), the GIL released; one output dict per input, in order, each identical to
-    :func:`simulate` of the same config.
+    per core; never more threads than runs), the GIL released; one output dict per input,
+    in order, each identical to :func:`simulate` of the same config. Every config is
+    validated, and every log checked against the memory available and allocated, before
+    the first run.
 
     Raises:
+        TypeError: ``cfgs`` is not a list (or tuple) of configs.
         ConfigError: an invalid config (the message names its index, ``configs[1]: ...``),
-            or ``threads`` < 1.
+            logs that do not fit in memory (naming ``sim.log_every``), or ``threads`` not
+            a positive integer (``True`` is not one).
     """
+
+class Plan(TypedDict):
+    steps: int
+    period: float
+    last_step: float
+    substeps: int
+    end: float
+    samples: int
+    log_bytes: float
+    warnings: list[str]
+
+def plan(cfg: dict[str, Any]) -> Plan:
+    """The time grid and log a ``Config.to_core()`` dict gives, without running it:
+    ``steps`` (or control periods), ``period`` (s), ``last_step`` (s; shorter than
+    ``period`` when ``t_end`` is not a whole number of periods, so that the run ends at
+    ``t_end`` exactly), ``substeps``, ``end`` (s), ``samples`` (logged: ``t = 0``, every
+    ``log_every``-th step and the last), ``log_bytes`` and ``warnings``.
+
+    Raises:
+        ConfigError: as :func:`validate`.
+    """
+
+def available_memory() -> float | None:
+    """Bytes of memory the machine can still give (Linux: ``MemAvailable`` plus
+    ``SwapFree``), or ``None`` where that is not known."""

@@ -22,7 +22,7 @@ from ._core import ConfigError
 if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
 
-__all__ = ["ConfigError", "GripcoreWarning", "SimulationDiverged"]
+__all__ = ["ConfigError", "GripcoreWarning", "ResultFileError", "SimulationDiverged"]
 
 
 def config_error(message: str, errors: Iterable[Mapping[str, Any]] = ()) -> ConfigError:
@@ -57,6 +57,9 @@ class SimulationDiverged(RuntimeError):
             ``"z"``, ``"controller state"``).
         result: the partial :class:`~gripcore.result.Result`, logged up to the divergence
             (``None`` if none could be built).
+        results: from :func:`~gripcore.simulate_many`, every run's Result in input order
+            (the finished ones and the diverged ones), so nothing finished is lost;
+            ``None`` from :func:`~gripcore.simulate`.
     """
 
     def __init__(
@@ -66,11 +69,13 @@ class SimulationDiverged(RuntimeError):
         quantity: str,
         result: Result | None = None,
         message: str | None = None,
+        results: list[Result] | None = None,
     ) -> None:
         self.t = float(t)
         self.axis = int(axis)
         self.quantity = str(quantity)
         self.result = result
+        self.results = results
         self.message = message or (
             f"simulation diverged at t={self.t:g} s on axis {self.axis} "
             f"({axis_name(self.axis)}): {self.quantity} is not finite"
@@ -79,4 +84,27 @@ class SimulationDiverged(RuntimeError):
 
     def __reduce__(self) -> tuple[Any, ...]:
         # Keep the attributes when pickled (e.g. across processes in a sweep).
-        return (type(self), (self.t, self.axis, self.quantity, self.result, self.message))
+        return (
+            type(self),
+            (self.t, self.axis, self.quantity, self.result, self.message, self.results),
+        )
+
+
+class ResultFileError(ValueError):
+    """A result file that :func:`gripcore.load` cannot read back as written: damaged,
+    truncated, not a gripcore file, from a newer gripcore, or holding values a
+    :class:`~gripcore.result.Result` cannot have (complex or non-finite arrays, an
+    invalid config). The message names the file and what is wrong.
+
+    Attributes:
+        path: the file.
+        problem: what is wrong with it.
+    """
+
+    def __init__(self, path: Any, problem: str) -> None:
+        self.path = str(path)
+        self.problem = problem
+        super().__init__(f"{self.path}: {problem}")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.path, self.problem))

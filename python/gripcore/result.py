@@ -15,14 +15,17 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 
 from . import plot as _plot
+from ._atomic import atomic_file
 from ._axes import AXES, N_AXES
 from .config import Config
+from .result_file import FORMAT_VERSION as _FORMAT_VERSION
+from .result_file import read_result_file, result_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
     from matplotlib.figure import Figure
 
-__all__ = ["AXES", "QUANTITIES", "Result", "load"]
+__all__ = ["AXES", "QUANTITIES", "Result", "load", "result_path"]
 
 QUANTITIES: dict[str, str] = {
     "q": "m",
@@ -46,7 +49,6 @@ the finger axis, N (``M v' = tau - F - lambda - tau_d`` with ``M`` in kg)."""
 TAU_PARTS: tuple[str, ...] = ("pd", "nn", "robust", "force")
 """Keys of :attr:`Result.tau_parts`: the terms of ``tau`` (PD, NN, robust, force loop)."""
 
-_FORMAT_VERSION = 1
 
 
 def _metric_value(v: Any) -> float | np.ndarray:
@@ -213,25 +215,27 @@ class Result:
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON).
 
-        Returns the path written (numpy appends ``.npz`` when missing).
+        ``path`` without a suffix gets ``.npz`` (``save("run")`` writes ``run.npz``, which
+        ``load("run")`` finds); any other suffix is a ``ValueError``. The write is atomic:
+        the file is complete or, if the write fails part-way, the old file is untouched.
+        Returns the path written.
         """
-        path = Path(path)
-        if path.suffix != ".npz":
-            path = path.with_name(path.name + ".npz")
+        path = result_path(path)
         metrics = {
             k: (v.tolist() if isinstance(v, np.ndarray) else float(v))
             for k, v in self.metrics.items()
         }
         contents: dict[str, Any] = dict(self._arrays())
-        np.savez(
-            path,
-            **contents,
-            format_version=np.array(_FORMAT_VERSION),
-            config=np.array(self.config.to_toml()),
-            metrics=np.array(json.dumps(metrics)),
-            divergence=np.array(json.dumps(self.divergence)),
-            warnings=np.array(json.dumps(list(self.warnings))),
-        )
+        with atomic_file(path) as f:
+            np.savez(
+                f,
+                **contents,
+                format_version=np.array(_FORMAT_VERSION),
+                config=np.array(self.config.to_toml()),
+                metrics=np.array(json.dumps(metrics)),
+                divergence=np.array(json.dumps(self.divergence)),
+                warnings=np.array(json.dumps(list(self.warnings))),
+            )
         return path
 
     # ------------------------------------------------------------------ plots
@@ -285,16 +289,15 @@ class Result:
 
 
 def load(path: str | os.PathLike[str]) -> Result:
-    """Read a :class:`Result` written by :meth:`Result.save`."""
-    with np.load(Path(path), allow_pickle=False) as npz:
-        files = set(npz.files)
-        if "config" not in files or "metrics" not in files:
-            raise ValueError(f"{path}: not a gripcore result file")
-        data: dict[str, Any] = {
-            k: npz[k].copy() for k in ("t", "weights_norm", *QUANTITIES) if k in files
-        }
-        data["metrics"] = json.loads(str(npz["metrics"]))
-        data["divergence"] = json.loads(str(npz["divergence"])) if "divergence" in files else None
-        data["warnings"] = json.loads(str(npz["warnings"])) if "warnings" in files else []
-        config = Config.from_toml_str(str(npz["config"]))
+    """Read a :class:`Result` written by :meth:`Result.save`. ``path`` without a suffix
+    that does not exist is looked up with ``.npz`` (what ``save`` wrote).
+
+    Raises:
+        FileNotFoundError: no such file.
+        ResultFileError: (a ``ValueError``) the file is damaged, not a gripcore result,
+            from another format version, or holds complex or non-finite arrays or an
+            invalid config; the message names the file and what is wrong. Nothing in the
+            file is ever unpickled.
+    """
+    data, config = read_result_file(path)
     return Result(data, config)

@@ -13,8 +13,10 @@
 ``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string
 (``controller.kind=pd``); ``--grid`` values are TOML values separated by commas outside
 brackets and quotes (``--grid contact.ks=300,[100,200,300,300,300,300]``). Exit codes: 0
-success (a sweep succeeds even when some of its runs diverged: they are rows), 1 the run
-failed (diverged, plotting unavailable), 2 bad usage or configuration.
+success (a sweep succeeds even when some of its runs diverged: they are rows; a reader
+that closes the pipe early, as ``| head``, is not an error either), 1 the run failed
+(diverged, plotting unavailable), 2 bad usage, configuration or file (one ``error:`` line,
+never a traceback), 130 interrupted (a sweep's finished rows are kept in ``--out``).
 
 One module per subcommand (:mod:`~gripcore.cli.run`, :mod:`~gripcore.cli.presets` for
 ``presets`` and ``config``, :mod:`~gripcore.cli.sweep`, :mod:`~gripcore.cli.reproduce`);
@@ -25,6 +27,7 @@ of :data:`gripcore.plot.KINDS`.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import Sequence
 
@@ -68,6 +71,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "reproduce":
             return reproduce.command([])
         return int(args.func(args, out, err))
-    except (ConfigError, UsageError, FileNotFoundError) as e:
+    except BrokenPipeError:
+        # The reader went away (`gripcore presets | head -1`): not an error of ours.
+        # Point stdout at /dev/null so that Python's own flush at exit does not fail too.
+        _silence_stdout()
+        return 0
+    except (ConfigError, UsageError, ValueError, OSError, RecursionError) as e:
+        # Bad input of any kind (ConfigError is a ValueError; OSError covers files that
+        # cannot be read or written): one line, no traceback.
         print(f"error: {e}", file=err)
         return 2
+
+
+def _silence_stdout() -> None:
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # pragma: no cover - no real stdout
+        pass

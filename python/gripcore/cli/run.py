@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import argparse
 import warnings
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
-from .. import plot
+from .. import _core, plot
+from .._atomic import atomic_path, check_writable
 from ..errors import SimulationDiverged
+from ..result import result_path
 from ..simulate import simulate
-from ._common import add_config_arguments, load_config, print_warnings
+from ._common import UsageError, add_config_arguments, load_config, print_warnings
 from ._tables import format_metrics
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -33,9 +36,57 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(func=command)
 
 
+def check_plot_name(path: str) -> str:
+    """The format of a ``--plot`` file from its name, checked before the run: one
+    matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
+    ext = Path(path).suffix.lower().lstrip(".")
+    try:
+        plt = plot._pyplot()
+    except ImportError:
+        return ext  # reported when the plot is drawn (exit 1)
+    fig = plt.figure()
+    try:
+        formats = fig.canvas.get_supported_filetypes()
+    finally:
+        plt.close(fig)
+    if ext not in formats:
+        raise UsageError(
+            f"--plot {path}: cannot write a {ext or 'suffix-less'!s} file; "
+            f"the name must end in one of .{', .'.join(sorted(formats))}"
+        )
+    return ext
+
+
+def describe_grid(cfg: Any, steps: dict[str, Any]) -> str:
+    """What ran: the mode, the step (or the control period and its substeps) and the
+    time grid, with the shorter last step when ``t_end`` is not a whole number of them."""
+    sim = cfg.sim
+    n = int(steps["steps"])
+    if sim.mode == "sampled":
+        grid = (
+            f"sampled at {sim.control_rate:g} Hz ({n} periods of {steps['period']:g} s, "
+            f"{sim.substeps} RK4 substep{'s' if sim.substeps != 1 else ''} each)"
+        )
+    else:
+        grid = f"continuous, dt {steps['period']:g} s ({n} steps)"
+    if steps["last_step"] != steps["period"]:
+        grid += f", the last one {steps['last_step']:.6g} s"
+    return f"{grid}, t_end {steps['end']:g} s"
+
+
 def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run it; exit code 0, or 1 if the run diverged or the plot cannot be drawn."""
     cfg = load_config(args.config, args.controller, args.set or [])
+    save_path = None
+    if args.save:  # checked before the run, not after it
+        try:
+            save_path = check_writable(result_path(args.save))
+        except ValueError as e:
+            raise UsageError(f"--save {args.save}: {e}") from None
+    if args.plot:
+        check_plot_name(args.plot)
+        check_writable(args.plot)
+    steps = _core.plan(cfg.to_core())
     code = 0
     res: Result | None
     with warnings.catch_warnings(record=True) as caught:
@@ -48,15 +99,21 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     print_warnings(caught, err)
     if res is None:
         return code
-    sim = cfg.sim
-    print(
-        f"{args.config}: controller {cfg.controller.kind}, {sim.mode}, dt {sim.dt:g} s, "
-        f"t_end {sim.t_end:g} s, {len(res)} samples",
-        file=out,
+    header = (
+        f"{args.config}: controller {cfg.controller.kind}, {describe_grid(cfg, steps)}, "
+        f"{len(res)} samples"
     )
-    print(format_metrics(res.metrics), file=out)
-    if args.save:
-        path = res.save(args.save)
+    if res.divergence is None:
+        print(header, file=out)
+        print(format_metrics(res.metrics), file=out)
+    else:
+        # Not results: the partial metrics of a diverged run go to stderr, labelled.
+        t = res.divergence["t"]
+        print(f"{header}; diverged at t={t:g} s", file=err)
+        print(f"partial metrics, up to t={t:g} s (not a result):", file=err)
+        print(format_metrics(res.metrics), file=err)
+    if save_path is not None:
+        path = res.save(save_path)
         print(f"saved {path}", file=out)
     if args.plot:
         try:
@@ -64,7 +121,8 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         except ImportError as e:
             print(f"error: {e}", file=err)
             return 1
-        fig.savefig(args.plot, dpi=150)
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, dpi=150, format=Path(args.plot).suffix.lower().lstrip("."))
         plot._pyplot().close(fig)
         print(f"wrote {args.plot}", file=out)
     return code

@@ -6,10 +6,10 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import warnings
-from pathlib import Path
 from typing import Any, TextIO
 
 from ..study import sweep
+from ..study.output import check_out
 from ._common import UsageError, add_config_arguments, load_config, parse_grid, print_warnings
 from ._tables import format_sweep
 
@@ -55,22 +55,38 @@ def add_parser(sub: Any) -> None:
 
 
 def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """Run the sweep and print its table; exit code 0 even when runs diverged (they are rows)."""
-    out_path = Path(args.out) if args.out else None
-    if out_path is not None and out_path.suffix.lower() not in (".csv", ".parquet", ".pq"):
-        raise UsageError(f"--out {args.out}: the name must end in .csv or .parquet")
+    """Run the sweep and print its table; exit code 0 even when runs diverged (they are
+    rows). Everything that can be checked is checked before the first run: the options,
+    the grid, every point, and that ``--out`` can be written (its rows are streamed to it
+    as they finish, and kept on Ctrl-C or an error)."""
     for opt in ("runs", "threads", "processes"):
         value = getattr(args, opt)
         if value is not None and value < 1:
             raise UsageError(f"--{opt} must be >= 1, got {value}")
+    if args.seed is not None and args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
     grid: dict[str, list[Any]] = {}
     for item in args.grid or []:
         key, values = parse_grid(item)
         if key in grid:
             raise UsageError(f"--grid {key} given twice")
         grid[key] = values
+    if "sim.seed" in grid and (args.runs is not None or args.seed is not None):
+        raise UsageError(
+            "--grid sim.seed=... sets the seeds that --runs / --seed draw: give one or the other"
+        )
     metrics = [m.strip() for m in args.metrics.split(",") if m.strip()] if args.metrics else None
     cfg = load_config(args.config, args.controller, args.set or [])
+    if args.out is not None:
+        try:
+            check_out(args.out)
+        except ValueError as e:
+            raise UsageError(f"--out {args.out}: {e}") from None
+        except ImportError as e:  # pyarrow missing
+            print(f"error: {e}", file=err)
+            return 1
+        except OSError as e:
+            raise UsageError(f"--out {args.out}: {e}") from None
     progress = not args.no_progress and err.isatty()
     executor = None
     if args.processes:
@@ -79,10 +95,15 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             sw = sweep(cfg, grid, runs=args.runs, seed=args.seed, executor=executor,
-                       progress=progress, threads=args.threads)
+                       progress=progress, threads=args.threads, out=args.out)
     except ImportError as e:  # pandas missing
         print(f"error: {e}", file=err)
         return 1
+    except KeyboardInterrupt as e:
+        done = getattr(e, "sweep_result", None)
+        kept = f"; {len(done)} finished rows kept in {args.out}" if done is not None and args.out else ""
+        print(f"interrupted{kept}", file=err)
+        return 130
     finally:
         if executor is not None:
             executor.shutdown()
@@ -92,11 +113,6 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     runs = ""
     if sw.runs is not None:
         runs = f" x {sw.runs} run{'s' if sw.runs != 1 else ''} (seed {sw.seed})"
-    try:
-        saved = sw.save(out_path) if out_path is not None else None  # before a --metrics mistake
-    except ImportError as e:  # pyarrow missing
-        print(f"error: {e}", file=err)
-        return 1
     table = format_sweep(sw, metrics)
     ctrl = "" if "controller.kind" in sw.fields else f"controller {cfg.controller.kind}, "
     print(
@@ -107,6 +123,6 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     print(table, file=out)
     if sw.n_diverged:
         print(f"warning: {sw.n_diverged} of {n} runs diverged (rows with diverged=True)", file=err)
-    if saved is not None:
-        print(f"wrote {saved} ({n} rows)", file=out)
+    if args.out is not None:
+        print(f"wrote {args.out} ({n} rows)", file=out)
     return 0

@@ -133,17 +133,31 @@ class Config:
         """Read a TOML file. Errors name the file (and, for a syntax error, the line)."""
         path = Path(path)
         try:
-            return cls.from_toml_str(path.read_text(encoding="utf-8"))
+            raw = path.read_bytes()
+            try:
+                text = raw.decode("utf-8")
+            except UnicodeDecodeError as e:
+                rule = f"is not UTF-8 text (byte {e.start}: {raw[e.start:e.start + 1]!r})"
+                raise config_error(f"the file {rule}", one_error("toml", rule)) from None
+            return cls.from_toml_str(text)
+        except IsADirectoryError:
+            rule = "is a directory, not a TOML file"
+            raise config_error(f"{path}: {rule}", one_error("toml", rule)) from None
         except ConfigError as e:
             raise in_context(e, str(path)) from None
 
     @classmethod
     def from_toml_str(cls, text: str) -> Config:
         """Parse a TOML document given as a string."""
+        # A byte-order mark is not TOML, but editors write one: it is not part of the text.
+        text = text[1:] if text.startswith("\ufeff") else text
         try:
             data = _toml.loads(text)
         except _toml.TOMLDecodeError as e:
             raise config_error(f"invalid TOML: {e}", one_error("toml", f"invalid TOML: {e}")) from None
+        except RecursionError:
+            rule = "invalid TOML: arrays or tables nested too deeply"
+            raise config_error(rule, one_error("toml", rule)) from None
         return cls.from_dict(data)
 
     # ----------------------------------------------------------------- export

@@ -12,12 +12,10 @@ import concurrent.futures as cf
 import math
 import os
 import sys
-import warnings
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Mapping, Sequence
 
 from ..config import Config
-from ..errors import GripcoreWarning, SimulationDiverged
-from ..simulate import simulate, simulate_many
+from ..simulate import run_many
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..result import Result
@@ -27,11 +25,13 @@ __all__ = ["progress_bar", "resolve_executor", "run_all", "run_batch", "run_conf
 DASK_EXTRA = "pip install 'gripcore[dask]'"
 
 
-def _record(res: Result | None, div: Mapping[str, Any] | None, keep: bool) -> dict[str, Any]:
+def _record(res: Result, keep: bool) -> dict[str, Any]:
+    """A run as plain data: its metrics (partial for a diverged run; the rows blank
+    them), its divergence and its warnings (and the Result when kept)."""
     rec: dict[str, Any] = {
-        "metrics": None if div is not None or res is None else dict(res.metrics),
-        "divergence": None if div is None else dict(div),
-        "warnings": list(res.warnings) if res is not None else [],
+        "metrics": dict(res.metrics),
+        "divergence": None if res.divergence is None else dict(res.divergence),
+        "warnings": list(res.warnings),
     }
     if keep:
         rec["result"] = res
@@ -41,24 +41,12 @@ def _record(res: Result | None, div: Mapping[str, Any] | None, keep: bool) -> di
 def run_configs(
     configs: Sequence[Config], keep_results: bool, threads: int | None
 ) -> list[dict[str, Any]]:
-    """Run ``configs`` with :func:`gripcore.simulate_many`; one record per config,
-    ``{"metrics": dict | None, "divergence": dict | None, "warnings": [...]}`` (plus
-    ``"result"`` if ``keep_results``). A diverged run is a record, not an exception."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GripcoreWarning)  # kept in each record instead
-        try:
-            results = simulate_many(configs, threads=threads)
-            return [_record(r, None, keep_results) for r in results]
-        except SimulationDiverged:
-            pass  # simulate_many raises for the first diverged run: redo one by one
-        records = []
-        for cfg in configs:
-            try:
-                records.append(_record(simulate(cfg), None, keep_results))
-            except SimulationDiverged as e:
-                div = {"t": e.t, "axis": e.axis, "quantity": e.quantity, "message": str(e)}
-                records.append(_record(e.result, div, keep_results))
-        return records
+    """Run ``configs`` in one core batch; one record per config,
+    ``{"metrics": dict, "divergence": dict | None, "warnings": [...]}`` (plus
+    ``"result"`` if ``keep_results``). A diverged run is a record, not an exception, and
+    no warning is raised here (nor any warning filter touched, which is not thread-safe):
+    each record keeps its run's warnings for the sweep to report."""
+    return [_record(r, keep_results) for r in run_many(list(configs), threads=threads)]
 
 
 def run_batch(
@@ -109,9 +97,15 @@ def run_all(
     threads: int | None,
     batch_size: int | None,
     progress: Any,
+    records: list[dict[str, Any] | None] | None = None,
+    on_done: Callable[[int, list[dict[str, Any]]], None] | None = None,
 ) -> list[dict[str, Any]]:
     """Run every config of ``todo`` in batches, here (``pool`` None: the core's threads) or
-    on ``pool``; one record per config, in order."""
+    on ``pool``; one record per config, in order.
+
+    ``records`` (``[None] * len(todo)`` if given) is filled as batches finish, so a caller
+    that is interrupted (Ctrl-C, an error in a batch) still has every finished record;
+    ``on_done(start, batch_records)`` is called for each finished batch (streaming)."""
     n = len(todo)
     if batch_size is None:
         if pool is None:
@@ -122,15 +116,21 @@ def run_all(
         raise ValueError(f"batch_size must be >= 1, got {batch_size!r}")
     size = int(batch_size)
     starts = range(0, n, size)
-    records: list[dict[str, Any] | None] = [None] * n
+    if records is None:
+        records = [None] * n
+
+    def done(s: int, recs: list[dict[str, Any]]) -> None:
+        records[s : s + len(recs)] = recs
+        if on_done is not None:
+            on_done(s, recs)
+        if bar is not None:
+            bar.update(len(recs))
+
     bar = progress_bar(n, progress)
     try:
         if pool is None:
             for s in starts:
-                batch = todo[s : s + size]
-                records[s : s + len(batch)] = run_configs(batch, keep_results, threads)
-                if bar is not None:
-                    bar.update(len(batch))
+                done(s, run_configs(todo[s : s + size], keep_results, threads))
         else:
             task_threads = 1 if threads is None else threads
             futures = {
@@ -141,11 +141,7 @@ def run_all(
             }
             try:
                 for fut in cf.as_completed(futures):
-                    s = futures[fut]
-                    recs = fut.result()
-                    records[s : s + len(recs)] = recs
-                    if bar is not None:
-                        bar.update(len(recs))
+                    done(futures[fut], fut.result())
             except BaseException:
                 for fut in futures:
                     fut.cancel()
@@ -153,7 +149,7 @@ def run_all(
     finally:
         if bar is not None:
             bar.close()
-    done = [r for r in records if r is not None]
-    if len(done) != n:
-        raise RuntimeError(f"a batch came back short: {len(done)} of {n} runs")
-    return done
+    finished = [r for r in records if r is not None]
+    if len(finished) != n:
+        raise RuntimeError(f"a batch came back short: {len(finished)} of {n} runs")
+    return finished

@@ -56,13 +56,17 @@ def frame(
     runs: int | None,
     seeds: Sequence[int] | None,
     records: Sequence[Mapping[str, Any]],
+    rows: Sequence[int] | None = None,
 ) -> pandas.DataFrame:
     """One row per record: ``point``, the swept fields, :data:`RUN_COLUMNS`, then every
-    metric (per-axis ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged)."""
+    metric (per-axis ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
+    ``rows``: the sweep's row index of each record (default ``0..n-1``), for a part of
+    a sweep (a finished batch, the rows done before an interruption)."""
     pd = pandas_module()
     per = 1 if runs is None else runs
     n = len(records)
-    point_idx = np.arange(n) // per
+    row_idx = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
+    point_idx = row_idx // per
     cols: dict[str, Any] = {"point": point_idx}
     for f in fields:
         vals = [column_value(points[int(p)].get(f)) for p in point_idx]
@@ -71,11 +75,11 @@ def frame(
             cols[f] = pd.Series(vals, dtype=object)
         else:
             cols[f] = vals
-    cols["run"] = np.arange(n) % per
+    cols["run"] = row_idx % per
     if seeds is None:
         cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)
     else:
-        cols["seed"] = np.array([seeds[i % per] for i in range(n)], dtype=np.uint64)
+        cols["seed"] = np.array([seeds[int(i) % per] for i in row_idx], dtype=np.uint64)
     divs = [rec["divergence"] for rec in records]
     cols["diverged"] = np.array([d is not None for d in divs], dtype=bool)
     cols["diverged_t"] = np.array([np.nan if d is None else d["t"] for d in divs], dtype=float)
@@ -89,7 +93,7 @@ def frame(
         present = np.zeros(n, dtype=bool)
         for i, rec in enumerate(records):
             m = rec["metrics"]
-            if m is not None and name in m:
+            if m is not None and name in m and rec["divergence"] is None:
                 data[i] = np.asarray(m[name], dtype=np.float64).reshape(width)
                 present[i] = True
         names = [name] if kind == "scalar" else [f"{name}_{ax}" for ax in AXES]

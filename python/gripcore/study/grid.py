@@ -107,6 +107,12 @@ def build_points(
 def draw_seeds(runs: int, seed: Any) -> tuple[list[int], Any]:
     """``runs`` seeds from ``numpy.random.SeedSequence(seed)`` (one per Monte Carlo run),
     and the entropy they came from."""
+    entropy = seed if isinstance(seed, (list, tuple)) else [seed]
+    for e in entropy:
+        if e is None and seed is None:
+            continue
+        if isinstance(e, bool) or not isinstance(e, (int, np.integer)) or e < 0:
+            raise ValueError(f"seed must be a non-negative integer (or a list of them), got {seed!r}")
     ss = np.random.SeedSequence(seed)
     out = [int(child.generate_state(1, dtype=np.uint64)[0]) for child in ss.spawn(runs)]
     return out, ss.entropy

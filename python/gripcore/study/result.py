@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .._atomic import atomic_path
 from ..config import Config
 from .frames import RUN_COLUMNS, SWEEP_EXTRA, summarize
 
@@ -77,20 +78,23 @@ class SweepResult:
         return summarize(self.metrics, len(self.points), self.fields, self.metric_names(), agg)
 
     def to_csv(self, path: str | os.PathLike[str], **kwargs: Any) -> Path:
-        """Write :attr:`metrics` as CSV (no index); returns the path."""
+        """Write :attr:`metrics` as CSV (no index), atomically (a temporary file renamed
+        over ``path``: a failed write leaves the old file); returns the path."""
         path = Path(path)
-        self.metrics.to_csv(path, index=False, **kwargs)
+        with atomic_path(path) as tmp:
+            self.metrics.to_csv(tmp, index=False, **kwargs)
         return path
 
     def to_parquet(self, path: str | os.PathLike[str], **kwargs: Any) -> Path:
-        """Write :attr:`metrics` as Parquet (needs pyarrow); ``pandas.read_parquet`` reads
-        it back equal. Returns the path."""
+        """Write :attr:`metrics` as Parquet (needs pyarrow), atomically;
+        ``pandas.read_parquet`` reads it back equal. Returns the path."""
         try:
             import pyarrow  # noqa: F401
         except ImportError as e:
             raise ImportError(f"SweepResult.to_parquet needs pyarrow: {SWEEP_EXTRA}") from e
         path = Path(path)
-        self.metrics.to_parquet(path, index=False, **kwargs)
+        with atomic_path(path) as tmp:
+            self.metrics.to_parquet(tmp, index=False, **kwargs)
         return path
 
     def save(self, path: str | os.PathLike[str]) -> Path:

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import os
 import warnings
 from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from ..errors import GripcoreWarning
+from .. import _core
+from ..errors import ConfigError, GripcoreWarning, config_error, in_context, one_error
 from .executors import resolve_executor, run_all
 from .frames import frame, pandas_module
 from .grid import build_points, draw_seeds
+from .output import RowWriter
 from .result import SweepResult
 
 __all__ = ["sweep"]
@@ -28,6 +31,8 @@ def sweep(
     keep_results: bool = False,
     threads: int | None = None,
     batch_size: int | None = None,
+    out: str | os.PathLike[str] | None = None,
+    resume: bool = False,
 ) -> SweepResult:
     """Run ``base`` over a grid of values (or a list of configs), optionally ``runs``
     Monte Carlo runs per point, and collect the metrics in a DataFrame.
@@ -61,6 +66,13 @@ def sweep(
             parallelism).
         batch_size: configs per ``simulate_many`` call / executor task (default: 4 per
             thread locally; about 64 tasks with an executor).
+        out: a ``.csv`` or ``.parquet`` file that receives the rows as they finish
+            (:mod:`gripcore.study.output`): checked before the first run, kept with every
+            finished row if the sweep is interrupted or fails, and replaced by the whole
+            table, in order, when it ends.
+        resume: with ``out``, keep the rows already in that file (same ``point``, ``run``
+            and ``seed``: give the same ``seed`` as the first time) and run only the
+            others. The returned rows are the file's and the new ones, in order.
 
     Returns:
         a :class:`SweepResult`.
@@ -68,8 +80,13 @@ def sweep(
     Raises:
         ImportError: pandas is missing (``pip install 'gripcore[sweep]'``), or
             ``executor="dask"`` without dask.distributed (``pip install 'gripcore[dask]'``).
-        ConfigError: a grid point is invalid (naming the point and its values), raised
-            before any run starts.
+        ConfigError: a grid point is invalid (naming the point and its values), or its
+            logs would not fit in the memory available, raised before any run starts.
+        OSError: ``out`` cannot be written (checked before any run).
+
+    An interruption (``KeyboardInterrupt``) or an error during the runs propagates with
+    the rows finished so far as a :class:`SweepResult` in its ``sweep_result``
+    attribute (and in ``out``).
     """
     pandas_module()
     points, fields = build_points(base, grid, configs)
@@ -88,16 +105,72 @@ def sweep(
     else:
         seeds, entropy = None, None
         todo = list(points)
-    if threads is not None and (isinstance(threads, bool) or int(threads) < 1):
-        raise ValueError(f"threads must be >= 1 or None, got {threads!r}")
-    done = run_all(todo, resolve_executor(executor), keep_results, threads, batch_size, progress)
+    if threads is not None and (
+        isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1
+    ):
+        raise ValueError(f"threads must be a positive integer or None, got {threads!r}")
+    if resume and out is None:
+        raise ValueError("resume=True needs out=, the file to resume from")
+    if resume and keep_results:
+        raise ValueError("resume=True cannot keep_results: the file holds only the rows")
+    pool = resolve_executor(executor)
+    check_memory(points, runs or 1, keep_results, batch_size, threads, pool is not None)
+    writer = RowWriter(out) if out is not None else None
+    kept = read_done(out, fields, runs, seeds) if resume and out is not None else None
+    rows = [i for i in range(len(todo)) if kept is None or i not in kept.index]
+    records: list[dict[str, Any] | None] = [None] * len(rows)
+
+    def part(recs: Sequence[dict[str, Any]], idx: Sequence[int]) -> Any:
+        return frame(points, fields, runs, seeds, recs, rows=idx)
+
+    def on_done(s: int, recs: list[dict[str, Any]]) -> None:
+        if writer is not None:
+            writer.add(part(recs, rows[s : s + len(recs)]))
+
+    if writer is not None and kept is not None and len(kept):
+        writer.add(kept.reset_index(drop=True))
+    try:
+        done = run_all(
+            [todo[i] for i in rows], pool, keep_results, threads, batch_size, progress,
+            records=records, on_done=on_done,
+        )
+    except BaseException as e:
+        idx = [r for r, rec in zip(rows, records) if rec is not None]
+        finished = [rec for rec in records if rec is not None]
+        e.sweep_result = _result(  # type: ignore[attr-defined]
+            part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results
+        )
+        if writer is not None:
+            writer.abort()
+        raise
+    df = part(done, rows)
+    sw = _result(df, done, points, fields, runs, entropy, kept, keep_results)
+    for w in sw.warnings:
+        warnings.warn(w, GripcoreWarning, stacklevel=2)
+    if writer is not None:
+        writer.finish(sw.metrics)
+    return sw
+
+
+def _result(
+    df: Any,
+    done: Sequence[dict[str, Any]],
+    points: list[Any],
+    fields: Sequence[str],
+    runs: int | None,
+    entropy: Any,
+    kept: Any,
+    keep_results: bool,
+) -> SweepResult:
+    """The SweepResult of the finished records (and the rows kept from a file)."""
     seen: dict[str, None] = {}
     for rec in done:
         for w in rec["warnings"]:
             seen.setdefault(w, None)
-    for w in seen:
-        warnings.warn(w, GripcoreWarning, stacklevel=2)
-    df = frame(points, fields, runs, seeds, done)
+    if kept is not None and len(kept):
+        pd = pandas_module()
+        df = pd.concat([kept.reset_index(drop=True), df], ignore_index=True)
+        df = df.sort_values(["point", "run"], kind="stable", ignore_index=True)
     results = [rec["result"] for rec in done] if keep_results else None
     return SweepResult(
         metrics=df,
@@ -108,3 +181,64 @@ def sweep(
         seed=entropy,
         warnings=tuple(seen),
     )
+
+
+def check_memory(
+    points: Sequence[Any],
+    runs: int,
+    keep_results: bool,
+    batch_size: int | None,
+    threads: int | None,
+    remote: bool,
+) -> None:
+    """Every point's log against the memory available, before the first run: a batch
+    holds ``batch_size`` logs at once, and ``keep_results`` keeps them all."""
+    available = _core.available_memory()
+    if available is None:
+        return
+    batch = batch_size or (1 if remote else 4 * (threads or os.cpu_count() or 1))
+    total = 0.0
+    for i, p in enumerate(points):
+        try:
+            size = float(_core.plan(p.to_core())["log_bytes"])
+        except ConfigError as e:
+            raise in_context(e, f"sweep point {i}") from None
+        at_once = size * (runs * len(points) if keep_results else min(batch, runs * len(points)))
+        total += size * runs
+        if at_once > available or (keep_results and total > available):
+            need = total if keep_results else at_once
+            rule = (
+                f"is too small for this sweep: its logs would need {need / 1e9:.3f} GB at once, "
+                f"more than the {available / 1e9:.3f} GB of memory available; raise "
+                "sim.log_every or shorten sim.t_end"
+                + (" (or drop keep_results)" if keep_results else "")
+            )
+            raise config_error(
+                f"sweep point {i}: sim.log_every {rule}", one_error("sim.log_every", rule)
+            )
+
+
+def read_done(out: Any, fields: Sequence[str], runs: int | None, seeds: Any) -> Any:
+    """The rows already in ``out`` (a missing file: none), indexed by their sweep row;
+    rows of another sweep (other seeds) are an error."""
+    from pathlib import Path
+
+    pd = pandas_module()
+    p = Path(out)
+    if not p.exists():
+        return None
+    df = pd.read_csv(p) if p.suffix.lower() == ".csv" else pd.read_parquet(p)
+    per = 1 if runs is None else runs
+    for col in ("point", "run", "seed"):
+        if col not in df.columns:
+            raise ValueError(f"{p}: not a sweep's rows (no {col!r} column): cannot resume from it")
+    df = df.drop_duplicates(["point", "run"], keep="last")
+    row = df["point"].to_numpy(dtype=np.int64) * per + df["run"].to_numpy(dtype=np.int64)
+    if seeds is not None:
+        want = np.array([seeds[int(r) % per] for r in df["run"]], dtype=np.uint64)
+        if not np.array_equal(df["seed"].to_numpy(dtype=np.uint64), want):
+            raise ValueError(
+                f"{p}: its rows have other seeds than this sweep's: give the same seed= "
+                "as the sweep that wrote it"
+            )
+    return df.set_index(pd.Index(row))

@@ -307,6 +307,13 @@ fn plan<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
+/// Bytes of memory the machine can still give (Linux: `MemAvailable` + `SwapFree`), or
+/// None where that is not known: what a run's log is checked against before it starts.
+#[pyfunction]
+fn available_memory() -> Option<f64> {
+    memory::available_bytes()
+}
+
 /// Check a config dict against every rule of the core's schema; raises `ConfigError`
 /// listing every violation.
 #[pyfunction]
@@ -324,6 +331,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(available_memory, m)?)?;
     // No run polls Python once the interpreter starts to exit.
     let at_exit = wrap_pyfunction!(_at_exit, m)?;
     m.py().import("atexit")?.call_method1("register", (at_exit,))?;
