@@ -70,7 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(e.code or 0) if not isinstance(e.code, str) else 2
         if args.command == "reproduce":
             return reproduce.command([])
-        return int(args.func(args, out, err))
+        code = int(args.func(args, out, err))
+        out.flush()  # a closed pipe shows here, not in Python's flush at exit
+        return code
     except BrokenPipeError:
         # The reader went away (`gripcore presets | head -1`): not an error of ours.
         # Point stdout at /dev/null so that Python's own flush at exit does not fail too.

@@ -136,13 +136,20 @@ fn continuous_mode_has_no_control_period_warning() {
 #[test]
 fn a_run_diverged_at_its_first_step_has_nan_metrics_not_perfect_ones() {
     let mut c = pd(1.0, 1e-3);
-    c.controller.Kv = Vector6::repeat(1e300);
-    c.controller.Lambda = Vector6::repeat(1e300);
-    c.reference.start = Vector6::repeat(-1.0);
+    c.controller.Kv = Vector6::repeat(1e308);
     let (log, out) = run(&c);
     assert!(out.divergence.is_some());
-    if log.is_empty() {
-        assert!(out.metrics.rms_tracking_error.is_nan());
-        assert!(out.metrics.settling_time.is_nan());
-    }
+    assert_eq!(log.len(), 1); // the initial instant, where e = 0
+    assert!(out.metrics.rms_tracking_error.is_nan());
+    assert!(out.metrics.max_tracking_error.is_nan());
+    assert!(out.metrics.settling_time.is_nan());
+}
+
+#[test]
+fn a_diverged_run_never_settled() {
+    let mut c = sampled_critic(1e4, 1000.0);
+    c.sim.log_every = 1;
+    let (log, out) = run(&c);
+    assert!(out.divergence.is_some() && log.len() > 1, "{}", log.len());
+    assert!(out.metrics.settling_time.is_infinite());
 }

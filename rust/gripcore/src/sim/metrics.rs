@@ -152,6 +152,23 @@ impl MetricsAccumulator {
         m.max_penetration = m.max_penetration.max(o.penetration.max());
     }
 
+    /// The metrics of a run that stopped at a divergence: those of its finite samples,
+    /// except that it never settled (`settling_time = inf`); with only its initial
+    /// instant (a divergence at the first step) nothing was measured, so every measure
+    /// is NaN rather than the perfect zeros of a run that has not started.
+    pub fn diverged(&self) -> Metrics {
+        if self.count <= 1 {
+            return MetricsAccumulator {
+                count: 0,
+                ..*self
+            }
+            .metrics();
+        }
+        let mut m = self.metrics();
+        m.settling_time = f64::INFINITY;
+        m
+    }
+
     /// The metrics so far.
     ///
     /// With no observation at all (a run that diverged at its first step) every measure
@@ -245,10 +262,22 @@ mod tests {
         assert!((m.rms_nn_error / want - 1.0).abs() < 1e-12);
     }
 
-    /// No observation (a divergence at the first step) measures nothing: NaN, not 0.
+    /// No observation, or only the initial instant of a run that diverged at its first
+    /// step, measures nothing: NaN, not 0.
     #[test]
     fn metrics_of_nothing_are_nan_not_perfect() {
-        let m = MetricsAccumulator::new(0.01).metrics();
+        let mut acc = MetricsAccumulator::new(0.01);
+        let z = Vector6::zeros();
+        acc.observe(&Observation {
+            t: 0.0,
+            e: &z,
+            lambda: &z,
+            lambda_d: &z,
+            penetration: &z,
+            nn_error: &z,
+        });
+        assert_eq!(acc.metrics().rms_tracking_error, 0.0);
+        let m = acc.diverged();
         assert!(m.rms_tracking_error.is_nan() && m.max_tracking_error.is_nan());
         assert!(m.settling_time.is_nan() && m.rms_nn_error.is_nan());
         assert!(m.final_force_error.iter().all(|x| x.is_nan()));

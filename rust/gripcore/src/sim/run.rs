@@ -70,7 +70,11 @@ impl<C: Controller> ClosedLoop<C> {
             }
         }
         Outcome {
-            metrics: acc.metrics(),
+            metrics: if divergence.is_some() {
+                acc.diverged()
+            } else {
+                acc.metrics()
+            },
             divergence,
             interrupted,
             steps: self.taken,
