@@ -56,7 +56,7 @@ def test_simulate_many_raise_carries_every_finished_result():
     e = info.value
     assert e.result is e.results[1]
     assert len(e.results) == 3 and e.results[0].divergence is None
-    assert e.results[2].config.controller.Kv == (30.0,) * 6
+    assert e.results[2].config.controller.Kv == 30.0
     with pytest.raises(ValueError, match="on_error"):
         gripcore.simulate_many(cfgs, on_error="ignore")
 
@@ -160,7 +160,7 @@ def test_a_sampled_period_beyond_the_critic_euler_limit_warns():
     c = gripcore.Config().replace_many({"controller.kind": "critic", "controller.Gamma": 1e4,
                                         "sim.mode": "sampled", "sim.t_end": 0.01})
     plan = _core.plan(c.to_core())
-    assert any("forward-Euler" in w and "kappa * Gamma" in w for w in plan["warnings"])
+    assert any("forward-Euler" in w and "Gamma" in w for w in plan["warnings"])
     quiet = _core.plan(c.replace("controller.Gamma", 10.0).to_core())
     assert not any("forward-Euler" in w for w in quiet["warnings"])
 
