@@ -142,7 +142,8 @@ fn force_gate_always_pushes_before_contact() {
     assert_eq!(row(&log.tau_force, 0), Vector6::zeros());
 }
 
-/// Logged samples: t = 0 and every log_every-th step after it; the torque is the sum of its parts.
+/// Logged samples: t = 0, every log_every-th step after it and the last; the torque is the
+/// sum of its parts.
 #[test]
 fn log_layout_and_torque_breakdown() {
     let mut cfg = Config::default();
@@ -151,8 +152,9 @@ fn log_layout_and_torque_breakdown() {
     cfg.sim.log_every = 7;
     let p = cfg.validate().unwrap();
     let log = run(&p, p.controller().critic());
-    assert_eq!(log.len(), 1000 / 7 + 1);
+    assert_eq!(log.len(), 1000 / 7 + 2);
     assert_eq!(log.t[1], 7e-3);
+    assert_eq!(*log.t.last().unwrap(), 1.0);
     for k in 0..log.len() {
         let sum = row(&log.tau_pd, k)
             + row(&log.tau_nn, k)

@@ -59,7 +59,8 @@ fn a_loop_of_plant_and_controller_is_the_sampled_closed_loop() {
     );
 }
 
-/// `run` is a loop over `step`: the same samples, logged every `log_every` steps.
+/// `run` is a loop over `step`: the same samples, logged every `log_every` steps and at
+/// the end.
 #[test]
 fn run_logs_what_step_gives() {
     let mut cfg = Config::default();
@@ -77,7 +78,7 @@ fn run_logs_what_step_gives() {
             Step::Finished(s) => (s, false),
             Step::Diverged(_, d) => panic!("{d}"),
         };
-        if k % 7 == 0 {
+        if k % 7 == 0 || !more {
             stepped.push(sample);
         }
         if !more {
