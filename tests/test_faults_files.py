@@ -187,8 +187,6 @@ def test_a_sweep_that_fails_keeps_its_finished_rows(tmp_path, monkeypatch):
 @pytest.mark.parametrize("where", ["missing_dir", "a_directory", "read_only"])
 def test_sweep_out_is_checked_before_any_run(tmp_path, monkeypatch, capsys, where):
     pytest.importorskip("pandas")
-    from gripcore.study import executors
-
     if where == "missing_dir":
         out = tmp_path / "nope" / "x.csv"
     elif where == "a_directory":
@@ -202,7 +200,7 @@ def test_sweep_out_is_checked_before_any_run(tmp_path, monkeypatch, capsys, wher
         ro.chmod(0o500)
         out = ro / "x.csv"
     calls = []
-    monkeypatch.setattr(executors, "run_many", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(gripcore._core, "simulate_many", lambda *a, **k: calls.append(a))
     code = main(["sweep", "paper_case2", "--controller", "pd", "--set", "sim.t_end=0.01",
                  "--grid", "controller.Kv=10,20", "--out", str(out), "--no-progress"])
     captured = capsys.readouterr()

@@ -174,17 +174,15 @@ def test_a_stiff_lugre_bristle_is_in_the_step_check():
 
 def test_sweeps_leave_the_warning_filters_alone(monkeypatch):
     pytest.importorskip("pandas")
-    from gripcore.study import executors
-
     before = list(warnings.filters)
     during = []
-    real = executors.run_many
+    real = _core.simulate_many
 
     def spy(*a, **k):
         during.append(list(warnings.filters))
         return real(*a, **k)
 
-    monkeypatch.setattr(executors, "run_many", spy)
+    monkeypatch.setattr(_core, "simulate_many", spy)
     base = cfg(**{"sim.t_end": 0.01})
     errors = []
 
@@ -210,13 +208,22 @@ def test_sweeps_leave_the_warning_filters_alone(monkeypatch):
 # ---------------------------------------------------------------- memory
 
 
+def _available_memory():
+    """MemAvailable + SwapFree from /proc/meminfo, read here (not by the code under test)."""
+    try:
+        lines = open("/proc/meminfo").read().splitlines()
+    except OSError:
+        pytest.skip("the available memory is not known here")
+    kb = {ln.split(":")[0]: float(ln.split()[1]) for ln in lines if ":" in ln}
+    return (kb["MemAvailable"] + kb.get("SwapFree", 0.0)) * 1024
+
+
+BYTES_PER_SAMPLE = (2 + 14 * 6) * 8  # t, weights_norm and 14 per-axis quantities
+
+
 def _beyond_memory(factor=2.0):
     """A config whose log needs ``factor`` times the memory available."""
-    available = _core.available_memory()
-    if available is None:
-        pytest.skip("the available memory is not known here")
-    bytes_per_sample = _core.plan(cfg(**{"sim.log_every": 1}).to_core())["log_bytes"] / 51
-    t_end = factor * available / bytes_per_sample * 1e-5
+    t_end = factor * _available_memory() / BYTES_PER_SAMPLE * 1e-5
     return cfg(**{"sim.dt": 1e-5, "sim.t_end": t_end, "sim.log_every": 1})
 
 
@@ -227,17 +234,15 @@ def test_a_log_beyond_the_available_memory_is_refused_before_the_run():
 
 
 def test_logs_that_fit_alone_but_not_together_are_refused_before_the_batch():
-    one = _beyond_memory(0.4)
+    one = _beyond_memory(0.45)
     with pytest.raises(gripcore.ConfigError, match="together"):
         gripcore.simulate_many([one, one, one])
 
 
 def test_a_sweep_point_whose_logs_do_not_fit_is_refused_before_the_first_run(monkeypatch):
     pytest.importorskip("pandas")
-    from gripcore.study import executors
-
     calls = []
-    monkeypatch.setattr(executors, "run_many", lambda *a, **k: calls.append(a))
+    monkeypatch.setattr(_core, "simulate_many", lambda *a, **k: calls.append(a))
     big = _beyond_memory().sim.t_end
     with pytest.raises(gripcore.ConfigError, match=r"sweep point 1: sim\.log_every"):
         gripcore.sweep(cfg(**{"sim.dt": 1e-5, "sim.log_every": 1}),
