@@ -280,7 +280,9 @@ def test_the_stub_declares_what_the_native_module_has():
     classes = {n.name for n in tree.body if isinstance(n, ast.ClassDef)}
     names = {t.id for n in tree.body if isinstance(n, ast.AnnAssign) for t in [n.target]}
     runtime = {n for n in dir(_core) if not n.startswith("_")}
-    assert functions | {"ConfigError"} == runtime == set(_core.__all__) - {"__version__"}
+    native = {n.name for n in tree.body if isinstance(n, ast.ClassDef)
+              and not any(getattr(b, "id", None) == "TypedDict" for b in n.bases)}
+    assert functions | native == runtime == set(_core.__all__) - {"__version__"}
     assert "ConfigError" in classes and "__version__" in names
     for name in functions:
         assert callable(getattr(_core, name)), name

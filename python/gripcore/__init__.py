@@ -5,6 +5,8 @@ adaptive-critic hybrid position/force controller of Jagannathan & Galan and its 
     cfg = gripcore.presets.paper_case2(controller="critic")   # or Config(...), a dict, a TOML path
     res = gripcore.simulate(cfg)
     res.metrics["rms_tracking_error"]; res.plot("forces").savefig("forces.png")
+    ctl = gripcore.Controller(cfg); cmd = ctl.update(t, q, v, force)   # one tick, any loop
+    gripcore.simulate(cfg, plant=my_plant)                      # gripcore's loop, your plant
     sw = gripcore.sweep(cfg, grid={"controller.Kv": [10, 20, 40]}, runs=10, seed=1)
     sw.metrics                                                  # pandas DataFrame, one row a run
 
@@ -22,6 +24,7 @@ from __future__ import annotations
 import sys
 
 from . import plot
+from ._core import Command, Controller, ControllerBatch, Friction, Plant
 from ._version import __version__
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, SimulationDiverged
@@ -34,9 +37,14 @@ from .study import SweepResult, sweep
 sys.modules[f"{__name__}.presets"] = presets
 
 __all__ = [
+    "Command",
     "Config",
     "ConfigError",
+    "Controller",
+    "ControllerBatch",
+    "Friction",
     "GripcoreWarning",
+    "Plant",
     "Result",
     "SimulationDiverged",
     "SweepResult",

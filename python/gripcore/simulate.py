@@ -31,17 +31,28 @@ def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
     return res
 
 
-def simulate(cfg: ConfigLike) -> Result:
+def simulate(cfg: ConfigLike, plant: Any = None) -> Result:
     """Run one simulation.
 
     Args:
         cfg: a :class:`Config`, a nested dict, a path to a TOML file, or a preset's name.
+        plant: ``None`` (gripcore's own plant, in the config's mode), or any object with
+            ``reset(cfg) -> (q, v, force)`` and ``step(tau, dt) -> (q, v, force)``
+            (arrays of 6): gripcore's loop then runs against it at the control period
+            ``sim.period`` (reference, controller, metrics, divergence checks), reading
+            the sensors, updating the controller, then stepping, in that order. A plant
+            that also has ``internals() -> (z, friction)`` feeds the exact model and a
+            critic with ``z_source = 'true'``; without it ``z`` and ``f_true`` are NaN,
+            ``exact`` is refused and such a critic takes ``z`` from its observer (with a
+            warning). ``reset`` gets the :class:`Config`.
 
     Raises:
         ConfigError: the config is invalid (``.errors`` lists every violation).
         SimulationDiverged: the state stopped being finite; ``.result`` holds the run so far.
     """
     cfg = coerce_config(cfg)
+    if plant is not None:
+        return _finish(_core.simulate_plant(cfg.to_core(), plant, cfg), cfg, stacklevel=2)
     out = _core.simulate(cfg.to_core())
     return _finish(out, cfg, stacklevel=2)
 

@@ -2,9 +2,12 @@
 //! config dict, validates it once in the core, runs with the GIL released, and hands the
 //! log to numpy without a copy.
 
+mod arrays;
+mod controller;
 mod convert;
 mod errors;
 mod output;
+mod plant;
 mod schema;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -181,6 +184,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
+    m.add_class::<controller::PyController>()?;
+    m.add_class::<controller::PyControllerBatch>()?;
+    m.add_class::<controller::PyCommand>()?;
+    m.add_class::<plant::PyPlant>()?;
+    m.add_class::<plant::PyFriction>()?;
+    m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -145,6 +145,8 @@ pub enum Quantity {
     Torque,
     /// The true `f(h)` (3.13) at a finite state.
     Model,
+    /// The contact force `lambda` an external plant reported.
+    Force,
 }
 
 impl Quantity {
@@ -157,6 +159,7 @@ impl Quantity {
             Quantity::Controller => "controller state",
             Quantity::Torque => "tau",
             Quantity::Model => "f(h)",
+            Quantity::Force => "force",
         }
     }
 }

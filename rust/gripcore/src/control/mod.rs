@@ -6,6 +6,7 @@
 //! Every controller is generic over its scalar `T` ([`Real`]: `f64` by default, or `f32`),
 //! built from validated `f64` parameters by `new` and converted by `cast`.
 
+pub mod clocked;
 pub mod critic;
 pub mod exact;
 pub mod force;

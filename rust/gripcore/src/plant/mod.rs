@@ -30,6 +30,17 @@ pub struct Reading {
     pub lambda: Vector6,
 }
 
+/// What no sensor measures but a simulated plant knows: the LuGre bristle state and the
+/// friction force. A simulation hands it to the controllers that need it (the exact-model
+/// oracle, the critic with `z_source = "true"`) and to the log.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Internals {
+    /// Bristle state `z`, m.
+    pub z: Vector6,
+    /// Friction force `F`, N.
+    pub friction: Vector6,
+}
+
 /// A plant a control loop drives: it gives `q, v, lambda`, and moves on under a torque
 /// held for `dt` seconds (a zero-order hold).
 pub trait Plant {
@@ -37,4 +48,9 @@ pub trait Plant {
     fn read(&self) -> Reading;
     /// Advance `dt` seconds holding `tau`.
     fn step(&mut self, tau: &Vector6, dt: f64);
+    /// What only a simulation knows (`None`, the default, for hardware or a plant that
+    /// does not say).
+    fn internals(&self) -> Option<Internals> {
+        None
+    }
 }

@@ -2,7 +2,7 @@
 //! state, advanced by RK4 substeps under a held torque, as a firmware loop or an external
 //! driver would meet real hardware.
 
-use super::{Gripper, Plant, PlantState, Reading};
+use super::{Gripper, Internals, Plant, PlantState, Reading};
 use crate::integrate::rk4;
 use crate::Vector6;
 
@@ -47,5 +47,12 @@ impl Plant for Simulated {
                 g.derivative(y, &g.eval(y), tau, &tau_d)
             });
         }
+    }
+
+    fn internals(&self) -> Option<Internals> {
+        Some(Internals {
+            z: self.state.z,
+            friction: self.gripper.eval(&self.state).friction,
+        })
     }
 }

@@ -8,6 +8,7 @@ pub mod disturbance;
 pub mod log;
 pub mod metrics;
 pub mod params;
+pub mod plant_loop;
 pub mod reference;
 pub mod run;
 pub mod switches;
@@ -15,5 +16,6 @@ pub mod warnings;
 
 pub use closed_loop::{ClosedLoop, Step};
 pub use params::{Mode, Params, SimParams};
+pub use plant_loop::PlantLoop;
 pub use run::{run, Outcome};
 pub use switches::Switches;
