@@ -10,7 +10,7 @@ use gripcore::plant::{Internals, Plant, Reading, Simulated};
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, PlantLoop};
 use gripcore::{Params, Vector6};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -148,6 +148,46 @@ impl PyFriction {
     ) -> PyResult<Bound<'py, PyTuple>> {
         let (f, z_dot) = self.friction.eval(&vec6(v, "v")?, &vec6(z, "z")?);
         PyTuple::new(py, [arr(py, &f), arr(py, &z_dot)])
+    }
+
+    /// For a plant that integrates the rest itself: write the generalized force the
+    /// friction applies, `-F` (N), at velocity `v` and bristle state `z` into `out`, and
+    /// advance `z` in place by one Euler step of `dt` s. Both float64 arrays of 6.
+    fn apply(
+        &self,
+        v: &Bound<'_, PyAny>,
+        z: &Bound<'_, PyArray1<f64>>,
+        dt: f64,
+        out: &Bound<'_, PyArray1<f64>>,
+    ) -> PyResult<()> {
+        let v = vec6(v, "v")?;
+        let mut zw = z
+            .try_readwrite()
+            .map_err(|_| PyValueError::new_err("z must be a writeable float64 array of 6"))?;
+        let zs = zw
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("z must be a contiguous float64 array of 6"))?;
+        if zs.len() != gripcore::AXES {
+            return Err(PyValueError::new_err("z must be a float64 array of 6"));
+        }
+        let zv = Vector6::from_column_slice(zs);
+        let (f, z_dot) = self.friction.eval(&v, &zv);
+        let mut ow = out
+            .try_readwrite()
+            .map_err(|_| PyValueError::new_err("out must be a writeable float64 array of 6"))?;
+        let os = ow
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("out must be a contiguous float64 array of 6"))?;
+        if os.len() != gripcore::AXES {
+            return Err(PyValueError::new_err("out must be a float64 array of 6"));
+        }
+        for (o, x) in os.iter_mut().zip(f.iter()) {
+            *o = -x;
+        }
+        for (zi, d) in zs.iter_mut().zip(z_dot.iter()) {
+            *zi += dt * d;
+        }
+        Ok(())
     }
 }
 

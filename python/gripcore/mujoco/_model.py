@@ -1,0 +1,188 @@
+"""The MJCF of the configured gripper (:func:`model`).
+
+Three fingers at :data:`~gripcore.config.geometry.FINGER_ANGLES_DEG` (or ``angles``),
+each a body at its start with two slide joints whose positive directions point at the
+object (the axes' own frames of the geometry: ``x`` along ``-sgn(cos θ)``, ``y`` along
+``-sgn(sin θ)``), a motor per joint in newtons (gear 1, unlimited), the body's mass the
+finger's ``m`` and each joint's armature the rest of the axis mass ``M`` of (3.7a)
+(``J_G / gamma^2`` with the default formula), gravity off.
+
+Contact, ``contact=``:
+
+* ``"limit"``: per axis a one-sided soft joint limit at ``qs`` that acts as the spring
+  ``ks (q - qs)``: ``solreflimit="-k 0"`` (direct stiffness, no damping) and
+  ``solimplimit`` at its minimum impedance 1e-4, with ``k = ks A`` for MuJoCo's
+  approximate inverse inertia ``A`` of the constraint (which leaves the armature out),
+  then rescaled by a measured force so the spring is ``ks`` (see :func:`calibrate`).
+* ``"native"``: a fingertip sphere against a cylinder object through the contact normal
+  (frictionless, ``condim=1``), calibrated the same way; the object is fixed, or
+  ``"native-free"``: a free body of ``object_mass`` kg.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from .._core import Plant
+from .._sources import ConfigLike, coerce_config
+from ..config.geometry import FINGER_ANGLES_DEG, START_RADIUS
+
+__all__ = ["CONTACTS", "TIP_RADIUS", "axes_of", "model"]
+
+CONTACTS: tuple[str, ...] = ("limit", "native", "native-free")
+"""The contact variants of :func:`model`."""
+
+TIP_RADIUS: float = 0.005
+"""Radius of a fingertip sphere, m (the object's cylinder is smaller by it, so the
+fingertip's centre, the axes' point, touches at the configured contact point)."""
+
+# Minimum impedance: the constraint is then a pure spring of stiffness k / A.
+_SOLIMP = "0.0001 0.0001 0.001 0.5 2"
+
+
+def _sgn(x: float) -> float:
+    return 1.0 if x >= 0 else -1.0
+
+
+def axes_of(angles: Sequence[float]) -> np.ndarray:
+    """The world direction (x, y) of each of the six axes' + direction, ``(6, 2)``."""
+    out = np.zeros((6, 2))
+    for i, deg in enumerate(angles):
+        th = math.radians(deg)
+        out[2 * i] = (-_sgn(math.cos(th)), 0.0)
+        out[2 * i + 1] = (0.0, -_sgn(math.sin(th)))
+    return out
+
+
+def object_radius(points: np.ndarray, angles: Sequence[float], radius: float = START_RADIUS) -> float:
+    """The radius of the circle through the configured contact points (their mean
+    distance from the centre), m."""
+    ax = axes_of(angles)
+    r = []
+    for i, deg in enumerate(angles):
+        th = math.radians(deg)
+        p = np.array([radius * math.cos(th), radius * math.sin(th)])
+        p = p + points[2 * i] * ax[2 * i] + points[2 * i + 1] * ax[2 * i + 1]
+        r.append(float(np.hypot(*p)))
+    return float(np.mean(r))
+
+
+def model(
+    cfg: ConfigLike,
+    contact: str = "limit",
+    integrator: str = "RK4",
+    timestep: float | None = None,
+    angles: Sequence[float] = FINGER_ANGLES_DEG,
+    object_mass: float = 0.1,
+) -> str:
+    """The MJCF (XML text) of the configured gripper; ``timestep`` defaults to the control
+    period. Spring stiffnesses here are placeholders (``k = ks``): :func:`calibrate` sets
+    them on the compiled model."""
+    if contact not in CONTACTS:
+        raise ValueError(f"contact must be one of {', '.join(CONTACTS)}, got {contact!r}")
+    if integrator not in ("RK4", "Euler", "implicit", "implicitfast"):
+        raise ValueError(f"integrator must be RK4, Euler, implicit or implicitfast, got {integrator!r}")
+    cfg = coerce_config(cfg)
+    core = cfg.to_core()
+    h = timestep if timestep is not None else 1.0 / float(core["sim"]["control_rate"])
+    mass = np.asarray(Plant(cfg).mass)
+    m = np.broadcast_to(np.asarray(core["gripper"]["m"], dtype=float), (6,))
+    ks = np.broadcast_to(np.asarray(core["contact"]["ks"], dtype=float), (6,))
+    qs = np.broadcast_to(np.asarray(core["contact"]["points"], dtype=float), (6,))
+    ax = axes_of(angles)
+    bodies = []
+    for i, deg in enumerate(angles):
+        th = math.radians(deg)
+        x, y = START_RADIUS * math.cos(th), START_RADIUS * math.sin(th)
+        j = (2 * i, 2 * i + 1)
+        body_mass = float(min(m[j[0]], m[j[1]], mass[j[0]], mass[j[1]]))
+        joints = []
+        for a, name in zip(j, ("x", "y")):
+            limit = ""
+            if contact == "limit":
+                limit = (f' limited="true" range="-1 {qs[a]:.17g}" solreflimit="-{ks[a]:.17g} 0"'
+                         f' solimplimit="{_SOLIMP}"')
+            joints.append(
+                f'<joint name="{name}{i + 1}" type="slide" axis="{ax[a][0]:g} {ax[a][1]:g} 0"'
+                f' armature="{mass[a] - body_mass:.17g}" damping="0"{limit}/>'
+            )
+        bodies.append(
+            f'<body name="finger{i + 1}" pos="{x:.17g} {y:.17g} 0">'
+            f'<inertial pos="0 0 0" mass="{max(body_mass, 1e-9):.17g}" diaginertia="1e-9 1e-9 1e-9"/>'
+            + "".join(joints)
+            + f'<geom name="tip{i + 1}" type="sphere" size="{TIP_RADIUS}" contype="0" conaffinity="0"/>'
+            "</body>"
+        )
+    obj, pairs = "", ""
+    if contact != "limit":
+        r = object_radius(np.asarray(qs), angles) - TIP_RADIUS
+        geom = (f'<geom name="object" type="cylinder" size="{r:.17g} 0.02" contype="0"'
+                ' conaffinity="0"/>')
+        if contact == "native-free":
+            obj = (f'<body name="object" pos="0 0 0"><freejoint name="object"/>'
+                   f'<inertial pos="0 0 0" mass="{object_mass:.17g}" diaginertia="1e-5 1e-5 1e-5"/>'
+                   f"{geom}</body>")
+        else:
+            obj = geom
+        pairs = "<contact>" + "".join(
+            f'<pair geom1="tip{i + 1}" geom2="object" condim="1" margin="0" gap="0"'
+            f' solref="-{ks[2 * i]:.17g} 0" solimp="{_SOLIMP}"/>'
+            for i in range(len(angles))
+        ) + "</contact>"
+    motors = "".join(
+        f'<motor name="m{n}{i + 1}" joint="{n}{i + 1}" gear="1" ctrllimited="false"/>'
+        for i in range(len(angles)) for n in ("x", "y")
+    )
+    return (
+        '<mujoco model="gripcore">'
+        f'<option timestep="{h:.17g}" integrator="{integrator}" gravity="0 0 0"/>'
+        f"<worldbody>{''.join(bodies)}{obj}</worldbody>{pairs}"
+        f"<actuator>{motors}</actuator></mujoco>"
+    )
+
+
+def calibrate(mj: Any, m: Any, d: Any, cfg: ConfigLike, contact: str, qadr: np.ndarray,
+              penetration: float = 1e-3) -> dict[str, list[float]]:
+    """Set each spring's direct stiffness so that MuJoCo's force is ``ks`` times the
+    penetration: ``k = ks A`` with ``A`` read from ``efc_diagA`` after ``mj_forward``, then
+    rescaled by the force measured at ``penetration`` (the minimum impedance leaves a
+    relative excess of about 1e-4). Returns, per spring, ``A`` and the stiffness measured
+    with ``k = ks A`` (``raw``) and after the rescaling (``stiffness``), N/m."""
+    core = coerce_config(cfg).to_core()
+    ks = np.broadcast_to(np.asarray(core["contact"]["ks"], dtype=float), (6,))
+    qs = np.broadcast_to(np.asarray(core["contact"]["points"], dtype=float), (6,))
+    limit = contact == "limit"
+    solref = m.jnt_solref if limit else m.pair_solref
+    kind = mj.mjtConstraint.mjCNSTR_LIMIT_JOINT if limit else mj.mjtConstraint.mjCNSTR_CONTACT_FRICTIONLESS
+
+    def measure() -> list[tuple[int, int, float, float]]:
+        """(solref row, axis, A, force) of every spring, each finger pressed in alone."""
+        out = []
+        for i in range(len(qadr) // 2):
+            mj.mj_resetData(m, d)
+            j = (2 * i, 2 * i + 1)
+            norm = max(float(np.hypot(qs[j[0]], qs[j[1]])), 1e-12)
+            for a in j:  # limit: each axis past its qs; native: radially into the object
+                d.qpos[qadr[a]] = qs[a] + (penetration if limit else penetration * qs[a] / norm)
+            mj.mj_forward(m, d)
+            for r in range(d.nefc):
+                if d.efc_type[r] != kind:
+                    continue
+                row = int(d.efc_id[r]) if limit else i
+                axis = int(np.nonzero(qadr == m.jnt_qposadr[row])[0][0]) if limit else j[0]
+                out.append((row, axis, float(d.efc_diagA[r]), float(d.efc_force[r])))
+        mj.mj_resetData(m, d)
+        return out
+
+    report: dict[str, list[float]] = {"A": [], "raw": [], "stiffness": []}
+    for row, axis, a, _ in measure():
+        solref[row] = [-ks[axis] * a, 0.0]
+        report["A"].append(a)
+    for row, axis, _, f in measure():
+        report["raw"].append(f / penetration)
+        solref[row][0] *= ks[axis] * penetration / f
+    report["stiffness"] = [f / penetration for *_, f in measure()]
+    return report
