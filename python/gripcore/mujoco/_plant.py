@@ -82,12 +82,14 @@ class MujocoPlant:
         self.start = np.broadcast_to(
             np.asarray(self.cfg.to_core()["reference"]["start"], dtype=float), (6,)).copy()
         self.z = np.zeros(6)
+        self._h = float(self.model.opt.timestep)
+        self._gen = np.zeros(self.model.nv)
         self.reset()
 
     @property
     def timestep(self) -> float:
         """MuJoCo's step, s."""
-        return float(self.model.opt.timestep)
+        return self._h
 
     def read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The sensors: ``(q, v, force)`` (copies)."""
@@ -97,11 +99,12 @@ class MujocoPlant:
         # part is the calibrated spring, the J a0 part a leak of the applied force (a0 the
         # unconstrained acceleration) through the impedance. The sensor reads the spring.
         d, mj = self.data, self.mj
-        jv = np.zeros(d.nefc)
+        n, gen = d.nefc, self._gen
+        jv = np.empty(n)
         mj.mj_mulJacVec(self.model, d, jv, d.qacc_smooth)
-        spring = d.efc_force[: d.nefc] + d.efc_D[: d.nefc] * jv
-        gen = np.zeros(self.model.nv)
-        mj.mj_mulJacTVec(self.model, d, gen, spring)
+        jv *= d.efc_D[:n]
+        jv += d.efc_force[:n]
+        mj.mj_mulJacTVec(self.model, d, gen, jv)
         return self._q.copy(), self._v.copy(), -gen[:6]
 
     def reset(self, cfg: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
