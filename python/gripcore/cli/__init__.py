@@ -8,6 +8,8 @@
                    [--runs N] [--seed S] [--controller KIND] [--set ...] [--out FILE.csv|.parquet]
                    [--metrics NAME,...] [--threads N] [--processes N] [--no-progress]
     gripcore reproduce ...          (gripcore.paper.reproduce)
+    gripcore mujoco CONFIG.toml|PRESET [--controller KIND] [--set ...] [--contact limit|native|native-free]
+                    [--integrator RK4|Euler|implicit] [--timestep S] [--plot FILE.png]
 
 ``--set`` values are TOML values (``controller.Kv=30``, ``controller.kind="pd"``,
 ``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string
@@ -17,7 +19,8 @@ success (a sweep succeeds even when some of its runs diverged: they are rows), 1
 failed (diverged, plotting unavailable), 2 bad usage or configuration.
 
 One module per subcommand (:mod:`~gripcore.cli.run`, :mod:`~gripcore.cli.presets` for
-``presets`` and ``config``, :mod:`~gripcore.cli.sweep`, :mod:`~gripcore.cli.reproduce`);
+``presets`` and ``config``, :mod:`~gripcore.cli.sweep`, :mod:`~gripcore.cli.reproduce`,
+:mod:`~gripcore.cli.mujoco`);
 ``--controller`` takes the core's words for ``controller.kind``, ``--plot-kind`` the names
 of :data:`gripcore.plot.KINDS`.
 """
@@ -30,7 +33,7 @@ from typing import Sequence
 
 from .._version import __version__
 from ..errors import ConfigError
-from . import presets, reproduce, run, sweep
+from . import mujoco, presets, reproduce, run, sweep
 from ._common import UsageError, parse_grid, parse_set
 from ._tables import format_metrics, format_sweep
 
@@ -50,6 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     presets.add_parsers(sub)
     sweep.add_parser(sub)
     reproduce.add_parser(sub)
+    mujoco.add_parser(sub)
     return p
 
 
