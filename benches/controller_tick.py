@@ -5,8 +5,8 @@ Each update is timed alone (``time.perf_counter_ns`` around the call) over a run
 inputs (the states of a sampled paper Case 2 run, so the critic's weights and the contact
 are exercised), after a warm-up; the median and the 99th percentile are reported. The
 inputs are float64 arrays prepared beforehand, as a control loop holds them; ``out=`` is
-timed too. The GIL is not released per update: at this size releasing and re-taking it
-would cost about as much as the update.
+timed too. The GIL is not released per update: the law itself is 16 ns (pd) to 246 ns
+(critic) (``cargo bench``); the rest reads the arguments and builds the Command, under it.
 
 Run: ``python benches/controller_tick.py`` (gripcore built optimised: ``pip install .`` or
 ``maturin develop --release``).

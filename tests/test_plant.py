@@ -108,3 +108,15 @@ def test_the_plant_interface():
     z, friction = plant.internals()
     F, z_dot = gripcore.Friction(cfg)(v1, z)
     assert np.array_equal(F, friction)
+
+
+def test_friction_for_plants_without_lugre():
+    cfg = cfg_of("pd")
+    friction = gripcore.Friction(cfg)
+    v, z = np.linspace(-0.01, 0.01, 6), np.linspace(-1e-3, 1e-3, 6)
+    F, z_dot = friction(v, z)
+    z_in, out = z.copy(), np.empty(6)
+    friction.apply(v, z_in, 1e-3, out)
+    assert np.array_equal(out, -F) and np.array_equal(z_in, z + 1e-3 * z_dot)
+    none = gripcore.Friction(cfg.replace("friction.model", "none"))
+    assert not none(v, z)[0].any()

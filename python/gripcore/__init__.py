@@ -21,7 +21,9 @@ is laid out by role: :mod:`~gripcore.config` (:class:`Config`), :mod:`~gripcore.
 
 from __future__ import annotations
 
+import importlib
 import sys
+from typing import Any
 
 from . import plot
 from ._core import Command, Controller, ControllerBatch, Friction, Plant
@@ -35,6 +37,13 @@ from .study import SweepResult, sweep
 
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
 sys.modules[f"{__name__}.presets"] = presets
+
+
+def __getattr__(name: str) -> Any:
+    # ``gripcore.mujoco`` on first use: importing it needs no MuJoCo, running it does.
+    if name == "mujoco":
+        return importlib.import_module(f"{__name__}.mujoco")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "Command",

@@ -12,8 +12,10 @@ The loop is gripcore's (:func:`gripcore.simulate` with ``plant=``): every contro
 reads the sensors, updates the controller, then steps MuJoCo holding the torque, in that
 order. In contact the force loop makes each axis a lightly damped spring (damping ratio
 about 0.009 at the paper's gains); a zero-order hold halves that damping and one more tick
-of force-sensor delay makes it unstable, so the sensors are read after the step, at the new
-state, never from the step before.
+of force-sensor delay makes it unstable (checked with gripcore's own plant, Case 2, pd, 30
+s: the x1 force oscillation decays from 0.84 N peak to peak at 12 s to 0.28 N at 27 s; with
+the force read one tick late it grows into a bouncing cycle of 1.0 N), so the sensors are
+read after the step, at the new state, never from the step before.
 
 Like with like: MuJoCo's RK4 with the torque held over a step is the system of gripcore's
 ``sampled`` mode (:func:`compare` runs that); its Euler and implicit integrators

@@ -108,8 +108,11 @@ class MujocoPlant:
         return self._q.copy(), self._v.copy(), -gen[:6]
 
     def reset(self, cfg: Any = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """At rest at the reference's start (``cfg`` is the run's config; the model is the
-        one this plant was built from)."""
+        """At rest at the reference's start. ``cfg``, the run's config, must be the one
+        this plant was built from (the model is compiled from it)."""
+        if cfg is not None and coerce_config(cfg).to_core() != self.cfg.to_core():
+            raise ValueError("this MujocoPlant was built for another config: build one for "
+                             "this config (gripcore.mujoco.simulate does)")
         self.mj.mj_resetData(self.model, self.data)
         self.data.qpos[self.qadr] = self.start
         self.z[:] = 0.0

@@ -17,7 +17,10 @@ fn shape_of(obj: &Bound<'_, PyAny>) -> String {
         }
         Err(_) => match obj.len() {
             Ok(n) => format!("a sequence of {n}"),
-            Err(_) => format!("a {}", obj.get_type().name().map_or("?".into(), |n| n.to_string())),
+            Err(_) => format!(
+                "a {}",
+                obj.get_type().name().map_or("?".into(), |n| n.to_string())
+            ),
         },
     }
 }
@@ -65,9 +68,7 @@ pub fn vec6_any(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6> {
             *o = *x;
         }
     } else if obj.cast::<PyUntypedArray>().is_ok() {
-        let converted = obj
-            .call_method1("astype", ("f8",))
-            .map_err(|_| wrong())?;
+        let converted = obj.call_method1("astype", ("f8",)).map_err(|_| wrong())?;
         let a = converted.cast::<PyArray1<f64>>().map_err(|_| wrong())?;
         let r = a.readonly();
         let v = r.as_array();
@@ -131,6 +132,8 @@ pub fn time(t: f64, name: &str) -> PyResult<f64> {
     if t.is_finite() {
         Ok(t)
     } else {
-        Err(PyValueError::new_err(format!("{name} must be finite, got {t}")))
+        Err(PyValueError::new_err(format!(
+            "{name} must be finite, got {t}"
+        )))
     }
 }

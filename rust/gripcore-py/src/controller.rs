@@ -3,8 +3,9 @@
 //!
 //! Every input is checked (shapes, finiteness, the clock, the `z=` / `friction=` rules)
 //! before anything changes, so a refused update leaves the controller as it was. The GIL
-//! is not released: an update costs about a microsecond, less than releasing and taking
-//! it back (measured in benches/controller_tick.py).
+//! is not released: of an update's 1-2 us from Python (benches/controller_tick.py) the
+//! law itself is 16 ns (pd) to 246 ns (critic) (`cargo bench`); the rest reads the
+//! arguments and builds the `Command`, which needs the GIL, so releasing it cannot pay.
 
 use gripcore::control::clocked::{ClockError, Clocked};
 use gripcore::control::critic::{Critic, CriticState, Weights, ZSource, INPUTS};
@@ -92,8 +93,10 @@ impl Named for CriticState {
     }
 }
 
-/// One of the four laws, clocked.
+/// One of the four laws, clocked. Not boxed: the critic's 3 kB by value keeps an update
+/// free of indirection and allocation.
 #[derive(Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 enum Law {
     Pd(Clocked<Pd>),
     Pid(Clocked<Pid>),
@@ -248,12 +251,15 @@ impl Tick {
     /// Everything that could refuse the update, checked without changing anything.
     fn check(&self, x: &Inputs) -> PyResult<()> {
         each!(&self.law, c => c.gap(x.t).map_err(clock_error))?;
-        if x.z.is_some() && self.kind == ControllerKind::Critic && self.z_source != ZSource::True
-        {
+        if x.z.is_some() && self.kind == ControllerKind::Critic && self.z_source != ZSource::True {
             return Err(PyValueError::new_err(format!(
                 "z= is used only by a critic with controller.z_source = 'true'; this one takes \
                  z from its {} (controller.z_source = '{}')",
-                if self.z_source == ZSource::Zero { "zero input" } else { "observer" },
+                if self.z_source == ZSource::Zero {
+                    "zero input"
+                } else {
+                    "observer"
+                },
                 z_source_name(self.z_source)
             )));
         }
@@ -321,9 +327,10 @@ impl Tick {
                 _ => None,
             };
             let pending = match (t, d.get_item("rate")) {
-                (Some(t), Ok(r)) if !r.is_none() => {
-                    Some((t, named_from(&r, c.sampled.state, &format!("{what}['rate']"))?))
-                }
+                (Some(t), Ok(r)) if !r.is_none() => Some((
+                    t,
+                    named_from(&r, c.sampled.state, &format!("{what}['rate']"))?,
+                )),
                 (None, Ok(r)) if !r.is_none() => {
                     return Err(PyValueError::new_err(format!(
                         "{what}['rate'] needs {what}['t'], the time of the update it was taken at"
@@ -364,7 +371,9 @@ fn inputs(
             v: vec6(v, "v")?,
             lambda: vec6(force, "force")?,
         },
-        z: z.filter(|z| !z.is_none()).map(|z| vec6(z, "z")).transpose()?,
+        z: z.filter(|z| !z.is_none())
+            .map(|z| vec6(z, "z"))
+            .transpose()?,
         friction: friction
             .filter(|f| !f.is_none())
             .map(|f| vec6(f, "friction"))
@@ -391,9 +400,18 @@ pub struct PyCommand {
 }
 
 impl PyCommand {
-    fn part<'py>(&self, py: Python<'py>, f: fn(&CoreCommand) -> &Vector6) -> PyResult<Bound<'py, PyAny>> {
+    fn part<'py>(
+        &self,
+        py: Python<'py>,
+        f: fn(&CoreCommand) -> &Vector6,
+    ) -> PyResult<Bound<'py, PyAny>> {
         if !self.batch {
-            let v = self.cmds.first().map(f).copied().unwrap_or_else(Vector6::zeros);
+            let v = self
+                .cmds
+                .first()
+                .map(f)
+                .copied()
+                .unwrap_or_else(Vector6::zeros);
             return Ok(PyArray1::from_slice(py, v.as_slice()).into_any());
         }
         let mut data = Vec::with_capacity(self.cmds.len() * gripcore::AXES);
@@ -448,7 +466,11 @@ impl PyCommand {
 fn write_out(out: &Bound<'_, PyAny>, cmds: &[CoreCommand], batch: bool) -> PyResult<()> {
     let n = cmds.len();
     let wrong = || {
-        let shape = if batch { format!("({n}, 6)") } else { "(6,)".into() };
+        let shape = if batch {
+            format!("({n}, 6)")
+        } else {
+            "(6,)".into()
+        };
         PyValueError::new_err(format!(
             "out must be a writeable, C-contiguous float64 array of shape {shape}"
         ))
@@ -507,9 +529,14 @@ fn check_out(out: Option<&Bound<'_, PyAny>>, n: usize, batch: bool) -> PyResult<
     }
 }
 
-fn setpoint_dict<'py>(py: Python<'py>, s: &[Setpoint], batch: bool) -> PyResult<Bound<'py, PyDict>> {
+fn setpoint_dict<'py>(
+    py: Python<'py>,
+    s: &[Setpoint],
+    batch: bool,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let parts: [(&str, fn(&Setpoint) -> &Vector6); 4] = [
+    type Part = fn(&Setpoint) -> &Vector6;
+    let parts: [(&str, Part); 4] = [
         ("q", |s| &s.desired.q),
         ("v", |s| &s.desired.v),
         ("a", |s| &s.desired.a),
@@ -642,7 +669,13 @@ impl PyController {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let this = slf.borrow();
-        let args = PyTuple::new(py, [this.config.bind(py).clone(), this.max_gap.into_pyobject(py)?.into_any()])?;
+        let args = PyTuple::new(
+            py,
+            [
+                this.config.bind(py).clone(),
+                this.max_gap.into_pyobject(py)?.into_any(),
+            ],
+        )?;
         PyTuple::new(
             py,
             [
@@ -682,7 +715,8 @@ impl PyControllerBatch {
             return Ok(vec![time(x, "t")?; n]);
         }
         let np = t.py().import("numpy")?;
-        let wrong = || PyValueError::new_err(format!("t must be a number or an array of shape ({n},)"));
+        let wrong =
+            || PyValueError::new_err(format!("t must be a number or an array of shape ({n},)"));
         let a = np.call_method1("asarray", (t, "f8")).map_err(|_| wrong())?;
         let a = a.cast::<PyArray1<f64>>().map_err(|_| wrong())?;
         let v: Vec<f64> = a.readonly().as_array().iter().copied().collect();
@@ -718,7 +752,9 @@ impl PyControllerBatch {
             configs.push(dict.unbind());
         }
         if ticks.is_empty() {
-            return Err(PyValueError::new_err("ControllerBatch needs at least one config"));
+            return Err(PyValueError::new_err(
+                "ControllerBatch needs at least one config",
+            ));
         }
         Ok(PyControllerBatch {
             ticks,
@@ -750,7 +786,9 @@ impl PyControllerBatch {
         let ts = self.times(t)?;
         let (q, v, f) = (rows(q, "q", n)?, rows(v, "v", n)?, rows(force, "force", n)?);
         let opt = |x: Option<&Bound<'_, PyAny>>, name| {
-            x.filter(|x| !x.is_none()).map(|x| rows(x, name, n)).transpose()
+            x.filter(|x| !x.is_none())
+                .map(|x| rows(x, name, n))
+                .transpose()
         };
         let (z, fr) = (opt(z, "z")?, opt(friction, "friction")?);
         let mut all = Vec::with_capacity(n);
@@ -766,8 +804,9 @@ impl PyControllerBatch {
                 z: pick(&z),
                 friction: pick(&fr),
             };
-            tick.check(&x)
-                .map_err(|e| PyValueError::new_err(format!("controller {i}: {}", e.value(t.py()))))?;
+            tick.check(&x).map_err(|e| {
+                PyValueError::new_err(format!("controller {i}: {}", e.value(t.py())))
+            })?;
             all.push(x);
         }
         check_out(out, n, true)?;
@@ -813,7 +852,11 @@ impl PyControllerBatch {
     }
 
     /// The setpoints at `t`: desired `q`, `v`, `a` and `lambda_d`, each `(n, 6)`.
-    fn setpoint<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn setpoint<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let ts = self.times(t)?;
         let s: Vec<Setpoint> = self
             .ticks
@@ -834,9 +877,15 @@ impl PyControllerBatch {
         let py = slf.py();
         let this = slf.borrow();
         let cfgs = pyo3::types::PyList::new(py, this.configs.iter().map(|c| c.bind(py)))?;
-        let args = PyTuple::new(py, [cfgs.into_any(), this.max_gap.into_pyobject(py)?.into_any()])?;
+        let args = PyTuple::new(
+            py,
+            [cfgs.into_any(), this.max_gap.into_pyobject(py)?.into_any()],
+        )?;
         let state = pyo3::types::PyList::new(py, this.get_state(py)?)?;
-        PyTuple::new(py, [slf.get_type().into_any(), args.into_any(), state.into_any()])
+        PyTuple::new(
+            py,
+            [slf.get_type().into_any(), args.into_any(), state.into_any()],
+        )
     }
 
     fn __setstate__(&mut self, state: &Bound<'_, PyAny>) -> PyResult<()> {

@@ -229,7 +229,11 @@ fn parse_internals(obj: &Bound<'_, PyAny>) -> PyResult<Option<Internals>> {
     if out.is_none() {
         return Ok(None);
     }
-    let wrong = || PyValueError::new_err("plant.internals() must return (z, friction), two arrays of 6, or None");
+    let wrong = || {
+        PyValueError::new_err(
+            "plant.internals() must return (z, friction), two arrays of 6, or None",
+        )
+    };
     let t = out.cast::<PyTuple>().map_err(|_| wrong())?;
     if t.len() != 2 {
         return Err(wrong());

@@ -176,7 +176,9 @@ mod tests {
     fn at_the_period_it_is_the_sampled_controller() -> Result<(), ClockError> {
         let mut cfg = Config::default();
         cfg.controller.kind = ControllerKind::Critic;
-        let params = cfg.validate().map_err(|_| ClockError::NotFinite { t: 0.0 })?;
+        let params = cfg
+            .validate()
+            .map_err(|_| ClockError::NotFinite { t: 0.0 })?;
         let law = params.controller().critic().embedded();
         let period = 1e-3;
         let mut sampled = SampledController::new(law, period);
@@ -194,7 +196,9 @@ mod tests {
     fn refuses_backwards_times_and_large_gaps_without_changing() -> Result<(), ClockError> {
         let mut cfg = Config::default();
         cfg.controller.kind = ControllerKind::Pid;
-        let params = cfg.validate().map_err(|_| ClockError::NotFinite { t: 0.0 })?;
+        let params = cfg
+            .validate()
+            .map_err(|_| ClockError::NotFinite { t: 0.0 })?;
         let mut c = Clocked::new(params.controller().pid(), 1e-3, 10.0);
         let (m, s) = inputs(3);
         let u = Truth::unknown();

@@ -98,8 +98,8 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                     .map(|i| (i % crate::AXES, Quantity::Controller))
             });
         found.map(|(axis, quantity)| {
-            let finite = quantity == Quantity::Position
-                && r.q.get(axis).is_some_and(|q| q.is_finite());
+            let finite =
+                quantity == Quantity::Position && r.q.get(axis).is_some_and(|q| q.is_finite());
             Divergence {
                 t,
                 axis,
