@@ -3,12 +3,15 @@
 //! log to numpy without a copy.
 
 mod arrays;
+mod batch;
+mod command;
 mod controller;
 mod convert;
 mod errors;
 mod output;
 mod plant;
 mod schema;
+mod tick;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -185,8 +188,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add_class::<controller::PyController>()?;
-    m.add_class::<controller::PyControllerBatch>()?;
-    m.add_class::<controller::PyCommand>()?;
+    m.add_class::<batch::PyControllerBatch>()?;
+    m.add_class::<command::PyCommand>()?;
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<plant::PyFriction>()?;
     m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;

@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{vec6, vec6_any};
-use crate::controller::{core_dict, params_of};
+use crate::tick::{core_dict, params_of};
 
 fn arr<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyAny> {
     PyArray1::from_slice(py, v.as_slice()).into_any()
