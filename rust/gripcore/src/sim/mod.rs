@@ -1,7 +1,8 @@
 //! The simulation around the blocks: the reference path, the disturbance and sensor
 //! noise, the closed loop with its public [`ClosedLoop::step`], the location of the
 //! switches inside a step, [`run()`] (a loop over `step` with a sink, the metrics and a
-//! poll), the metrics, the log and the warnings.
+//! poll), the same sampled loop over any [`crate::plant::Plant`] ([`PlantLoop`]), the
+//! metrics, the log and the warnings.
 
 pub mod closed_loop;
 pub mod disturbance;
