@@ -84,6 +84,10 @@ class MujocoPlant:
         self.z = np.zeros(6)
         self._h = float(self.model.opt.timestep)
         self._gen = np.zeros(self.model.nv)
+        self._n: dict[float, int] = {}
+        self._ctrl = self.data.ctrl
+        self._mj_step, self._mj_forward = self.mj.mj_step, self.mj.mj_forward
+        self._apply = self.friction.apply
         self.reset()
 
     @property
@@ -125,19 +129,27 @@ class MujocoPlant:
         f, _ = self.friction(self._v, self.z)
         return self.z.copy(), f
 
+    def _steps(self, dt: float) -> int:
+        """MuJoCo steps in ``dt`` s (a whole number, else ValueError)."""
+        n = self._n.get(dt)
+        if n is None:
+            h = self._h
+            n = int(round(dt / h))
+            if n < 1 or abs(n * h - dt) > 1e-9 * dt:
+                raise ValueError(f"dt = {dt} s is not a whole number of MuJoCo steps of {h} s")
+            self._n[dt] = n
+        return n
+
     def step(self, tau: Any, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hold ``tau`` (N) for ``dt`` s; the sensors after."""
-        h = self.timestep
-        n = int(round(dt / h))
-        if n < 1 or abs(n * h - dt) > 1e-9 * dt:
-            raise ValueError(f"dt = {dt} s is not a whole number of MuJoCo steps of {h} s")
-        m, d, step, apply = self.model, self.data, self.mj.mj_step, self.friction.apply
-        d.ctrl[:] = tau
+        n = self._steps(dt)
+        m, d, h, mj_step, apply = self.model, self.data, self._h, self._mj_step, self._apply
+        self._ctrl[:] = tau
         v, applied, z = self._v, self._applied, self.z
         for _ in range(n):
             apply(v, z, h, applied)  # qfrc_applied = -F(v, z); z += h z'
-            step(m, d)
-        self.mj.mj_forward(m, d)
+            mj_step(m, d)
+        self._mj_forward(m, d)
         return self.read()
 
     def object_position(self) -> np.ndarray:
