@@ -5,6 +5,8 @@ adaptive-critic hybrid position/force controller of Jagannathan & Galan and its 
     cfg = gripcore.presets.paper_case2(controller="critic")   # or Config(...), a dict, a TOML path
     res = gripcore.simulate(cfg)
     res.metrics["rms_tracking_error"]; res.plot("forces").savefig("forces.png")
+    ctl = gripcore.Controller(cfg); cmd = ctl.update(t, q, v, force)   # one tick, any loop
+    gripcore.simulate(cfg, plant=my_plant)                      # gripcore's loop, your plant
     sw = gripcore.sweep(cfg, grid={"controller.Kv": [10, 20, 40]}, runs=10, seed=1)
     sw.metrics                                                  # pandas DataFrame, one row a run
 
@@ -19,9 +21,12 @@ is laid out by role: :mod:`~gripcore.config` (:class:`Config`), :mod:`~gripcore.
 
 from __future__ import annotations
 
+import importlib
 import sys
+from typing import Any
 
 from . import plot
+from ._core import Command, Controller, ControllerBatch, Friction, Plant
 from ._version import __version__
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, ResultFileError, SimulationDiverged
@@ -33,10 +38,22 @@ from .study import SweepResult, sweep
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
 sys.modules[f"{__name__}.presets"] = presets
 
+
+def __getattr__(name: str) -> Any:
+    # ``gripcore.mujoco`` on first use: importing it needs no MuJoCo, running it does.
+    if name == "mujoco":
+        return importlib.import_module(f"{__name__}.mujoco")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 __all__ = [
+    "Command",
     "Config",
     "ConfigError",
+    "Controller",
+    "ControllerBatch",
+    "Friction",
     "GripcoreWarning",
+    "Plant",
     "Result",
     "ResultFileError",
     "SimulationDiverged",

@@ -2,11 +2,17 @@
 //! config dict, validates it once in the core, runs with the GIL released, and hands the
 //! log to numpy without a copy.
 
+mod arrays;
+mod batch;
+mod command;
+mod controller;
 mod convert;
 mod errors;
 mod memory;
 mod output;
+mod plant;
 mod schema;
+mod tick;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -337,6 +343,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.py().import("atexit")?.call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
+    m.add_class::<controller::PyController>()?;
+    m.add_class::<batch::PyControllerBatch>()?;
+    m.add_class::<command::PyCommand>()?;
+    m.add_class::<plant::PyPlant>()?;
+    m.add_class::<plant::PyFriction>()?;
+    m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
