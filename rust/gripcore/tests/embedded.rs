@@ -86,8 +86,8 @@ fn sizes_in_memory() {
         core::mem::size_of::<PlantState>(),
         5 * core::mem::size_of::<PlantState>()
     );
-    assert_eq!(core::mem::size_of::<CriticState<f64>>(), (24 * 6 + 12) * 8);
-    assert_eq!(core::mem::size_of::<CriticState<f32>>(), (24 * 6 + 12) * 4);
+    assert_eq!(core::mem::size_of::<CriticState<f64>>(), (24 * 6 + 18) * 8);
+    assert_eq!(core::mem::size_of::<CriticState<f32>>(), (24 * 6 + 18) * 4);
     assert!(s32 < s64);
 }
 

@@ -210,7 +210,7 @@ fn switches() -> impl Strategy<Value = Switches> {
                 ControllerKind::Critic,
             ]),
             select(vec![Mode::Continuous, Mode::Sampled]),
-            select(vec![MassFormula::Reflected, MassFormula::AsPrinted]),
+            select(vec![MassFormula::Reflected, MassFormula::AsPrinted, MassFormula::Unit]),
             select(vec![FrictionModel::Lugre, FrictionModel::None]),
             select(vec![FrictionSign::Standard, FrictionSign::AsPrinted]),
         ),
@@ -695,6 +695,7 @@ fn evaluate_all<T: Real>(i: &Inputs, v: &Variant) -> Vec<String> {
     let p = params_for(ControllerKind::Critic, v);
     let x = CriticState {
         w: i.w.map(T::of),
+        w0: Vec6::zeros(),
         rho: c(&i.rho),
         z_hat: c(&i.z_hat),
     };

@@ -5,7 +5,7 @@
 use super::geometry::default_contact_points;
 use super::schema::section;
 use super::schema::Rule::{AtLeast, Finite, NonNegative, Positive};
-use crate::control::critic::{default_design_matrix, Basis, DesignMatrix, ZSource};
+use crate::control::critic::{default_design_matrix, Basis, DesignMatrix, SlopeOf, Squash, ZSource};
 use crate::control::{ControllerKind, ForceGate};
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;
@@ -28,7 +28,7 @@ section! {
         J_G: Vector6 = all(6.1e-6); "kg m^2", Positive, "pinion moment of inertia J_G (3.7a)"
         m: Vector6 = all(0.10); "kg", NonNegative, "finger mass m (3.7a)"
         gamma: Vector6 = all(0.294e-3); "m", Positive, "outer pinion radius gamma (3.7a; the paper prints N/m, erratum E5)"
-        mass_formula: MassFormula = MassFormula::Reflected; "", Finite, "axis mass M of (3.7a): J_G/gamma^2 + m, or J_G/(gamma^2 + m) as printed (erratum E1)"
+        mass_formula: MassFormula = MassFormula::Reflected; "", Finite, "axis mass M of (3.7a): J_G/gamma^2 + m, J_G/(gamma^2 + m) as printed (erratum E1), or 1 kg, the mass for which Kv = 2 sqrt(Kp) is critical damping"
     }
 }
 
@@ -89,6 +89,10 @@ section! {
         kappa: f64 = 1.0; "", NonNegative, "critic: leakage kappa of the weight update (3.26; paper: 1)"
         basis: Basis = Basis::Identity; "", Finite, "critic: NN basis phi"
         z_source: ZSource = ZSource::True; "", Finite, "critic: source of z in h: the plant's (the paper's simulation), the observer's, or zero (erratum E8)"
+        squash: Squash = Squash::Logistic; "", Finite, "critic: the sigmoid sigma of R = P sigma(r) + rho (3.20) and its slope sigma': logistic as printed (R = P/2 at r = 0, erratum E9), centered (logistic - 1/2, same slope), or tanh"
+        rho_leak: f64 = 0.0; "1/s", NonNegative, "critic: leakage of the auxiliary critic signal, rho' = (3.29) - rho_leak rho (0: as printed, unbounded, erratum E10)"
+        slope_of: SlopeOf = SlopeOf::Hbar; "", Finite, "critic: argument of sigma' in (3.26), (3.28), (3.29): hbar = B h as printed there, or r as (3.33) differentiates R (erratum E11)"
+        bias: f64 = 0.0; "", Finite, "critic: a constant input appended to the NN basis, phi = [phi(h), bias], with its own learned weights (0: none, as printed)"
     }
 }
 

@@ -2,7 +2,7 @@
 //! schema [`Value`], and `Display` / `FromStr` by word.
 
 use super::schema::{FieldMut, FieldRef, Kind, Value, Word};
-use crate::control::critic::{Basis, ZSource};
+use crate::control::critic::{Basis, SlopeOf, Squash, ZSource};
 use crate::control::{ControllerKind, ForceGate};
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;
@@ -59,13 +59,15 @@ macro_rules! words {
 }
 
 words! {
-    MassFormula { "reflected" => Reflected, "as-printed" => AsPrinted }
+    MassFormula { "reflected" => Reflected, "as-printed" => AsPrinted, "unit" => Unit }
     FrictionModel { "lugre" => Lugre, "none" => None }
     FrictionSign { "standard" => Standard, "as-printed" => AsPrinted }
     ReferenceKind { "line" => Line, "min_jerk" => MinJerk }
     ForceGate { "contact" => Contact, "always" => Always, "off" => Off }
     ControllerKind { "critic" => Critic, "pd" => Pd, "pid" => Pid, "exact" => Exact }
     Basis { "identity" => Identity, "tanh" => Tanh, "sigmoid" => Sigmoid }
+    Squash { "logistic" => Logistic, "centered" => Centered, "tanh" => Tanh }
+    SlopeOf { "hbar" => Hbar, "r" => R }
     ZSource { "true" => True, "observer" => Observer, "zero" => Zero }
     DisturbanceKind { "none" => None, "constant" => Constant, "sine" => Sine, "noise" => Noise }
     Mode { "continuous" => Continuous, "sampled" => Sampled }

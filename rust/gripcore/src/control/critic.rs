@@ -11,6 +11,12 @@
 //! W'    = Gamma phi(h) (r + sigma'(hbar) M^-1 P R)^T - kappa Gamma W     (3.26)
 //! rho'  = -P sigma'(hbar) M^-1 Kv r                 (3.29)
 //! ```
+//!
+//! The paper's open choices are switches whose defaults are the printed equations:
+//! [`Squash`] (the sigmoid `sigma`, erratum E9), `rho_leak` (a leakage `- rho_leak rho` on
+//! (3.29), E10), [`SlopeOf`] (`sigma'(hbar)` or `sigma'(r)`, E11) and `bias` (a constant
+//! input with its own weights `w0` beside `phi(h)`: `f_hat = W^T phi + w0 bias`,
+//! `w0' = Gamma bias s - kappa Gamma w0`).
 
 use super::observer::LugreObserver;
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
@@ -62,6 +68,51 @@ pub enum ZSource {
     Zero,
 }
 
+/// The sigmoid `sigma` of the critic signal (3.20) and of its slope `sigma'` (erratum E9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Squash {
+    /// `1 / (1 + exp(-x))` as printed: `sigma(0) = 1/2`, so `R = P/2` at `r = 0`.
+    Logistic,
+    /// `1 / (1 + exp(-x)) - 1/2`: odd, `sigma(0) = 0`, the same slope as the logistic.
+    Centered,
+    /// `tanh(x)`: odd, slope `1 - tanh^2(x)` (peak 1, four times the logistic's).
+    Tanh,
+}
+
+impl Squash {
+    /// `sigma(x)`.
+    #[inline]
+    pub fn apply<T: Real>(self, x: T) -> T {
+        match self {
+            Squash::Logistic => logistic(x),
+            Squash::Centered => logistic(x) - T::of(0.5),
+            Squash::Tanh => x.tanh(),
+        }
+    }
+
+    /// `sigma'(x)`.
+    #[inline]
+    pub fn slope<T: Real>(self, x: T) -> T {
+        match self {
+            Squash::Logistic | Squash::Centered => logistic_slope(x),
+            Squash::Tanh => {
+                let t = x.tanh();
+                T::one() - t * t
+            }
+        }
+    }
+}
+
+/// The argument of `sigma'` in (3.26), (3.28), (3.29) (erratum E11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlopeOf {
+    /// `sigma'(hbar)`, `hbar = B h`, as (3.26), (3.28), (3.29) print it.
+    Hbar,
+    /// `sigma'(r)`, as (3.33) differentiates `R = P sigma(r) + rho`: the proof's
+    /// cancellation needs this one.
+    R,
+}
+
 /// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
 #[inline]
 pub fn logistic<T: Real>(x: T) -> T {
@@ -102,6 +153,14 @@ pub struct CriticParams<T: Real = f64> {
     pub basis: Basis,
     /// Source of `z` in `h`.
     pub z_source: ZSource,
+    /// The sigmoid of the critic signal (E9).
+    pub squash: Squash,
+    /// Leakage of `rho`, 1/s (E10; 0 as printed).
+    pub rho_leak: T,
+    /// The argument of `sigma'` (E11).
+    pub slope_of: SlopeOf,
+    /// The constant bias input of the NN (0: none).
+    pub bias: T,
     /// Observer used when `z_source` is `Observer`.
     pub observer: LugreObserver<T>,
 }
@@ -119,17 +178,23 @@ impl<T: Real> CriticParams<T> {
             kappa: c(self.kappa),
             basis: self.basis,
             z_source: self.z_source,
+            squash: self.squash,
+            rho_leak: c(self.rho_leak),
+            slope_of: self.slope_of,
+            bias: c(self.bias),
             observer: self.observer.cast(),
         }
     }
 }
 
-/// The critic controller's state: weights `W`, auxiliary critic signal `rho`, and the
-/// observer's `z_hat`.
+/// The critic controller's state: weights `W` and `w0`, auxiliary critic signal `rho`,
+/// and the observer's `z_hat`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CriticState<T: Real = f64> {
     /// Action NN weights `W`.
     pub w: Weights<T>,
+    /// Weights of the bias input (stay 0 when `bias = 0`).
+    pub w0: Vec6<T>,
     /// Auxiliary critic signal `rho` (3.29).
     pub rho: Vec6<T>,
     /// Observer estimate of `z`.
@@ -141,6 +206,7 @@ impl<T: Real> State for CriticState<T> {
     fn axpy(&self, a: f64, d: &Self) -> Self {
         CriticState {
             w: self.w.axpy(a, &d.w),
+            w0: self.w0.axpy(a, &d.w0),
             rho: self.rho.axpy(a, &d.rho),
             z_hat: self.z_hat.axpy(a, &d.z_hat),
         }
@@ -153,6 +219,7 @@ impl<T: Real> State for CriticState<T> {
             .position(|x| !x.is_finite())
             .map(|i| i / INPUTS);
         w_axis
+            .or(self.w0.first_non_finite())
             .or(self.rho.first_non_finite())
             .or(self.z_hat.first_non_finite())
     }
@@ -209,6 +276,7 @@ impl<T: Real> Controller<T> for Critic<T> {
     fn initial_state(&self) -> CriticState<T> {
         CriticState {
             w: Weights::zeros(),
+            w0: Vec6::zeros(),
             rho: Vec6::zeros(),
             z_hat: Vec6::zeros(),
         }
@@ -235,10 +303,18 @@ impl<T: Real> Controller<T> for Critic<T> {
         h.fixed_rows_mut::<6>(12).copy_from(&err.e_dot);
         h.fixed_rows_mut::<6>(18).copy_from(&z_hat);
         let phi = cp.basis.apply(&h);
-        let f_hat = x.w.tr_mul(&phi); // (3.21)
-        let slope = (cp.b * h).map(logistic_slope); // sigma'(hbar)
-                                                    // R (3.20)
-        let critic = cp.p.component_mul(&err.r.map(logistic)) + x.rho;
+        let mut f_hat = x.w.tr_mul(&phi); // (3.21)
+        if cp.bias != T::zero() {
+            f_hat += x.w0 * cp.bias;
+        }
+        let sq = cp.squash;
+        // sigma'(hbar), or sigma'(r) (E11)
+        let slope = match cp.slope_of {
+            SlopeOf::Hbar => (cp.b * h).map(|x| sq.slope(x)),
+            SlopeOf::R => err.r.map(|x| sq.slope(x)),
+        };
+        // R (3.20)
+        let critic = cp.p.component_mul(&err.r.map(|x| sq.apply(x))) + x.rho;
         let critic_term = slope
             .component_mul(&self.inv_mass)
             .component_mul(&cp.p)
@@ -252,12 +328,20 @@ impl<T: Real> Controller<T> for Critic<T> {
         let mut w_dot = phi * s.transpose();
         let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
         w_dot.zip_apply(&x.w, |wd, w| *wd = gamma * *wd - leak * w);
-        let rho_dot = -cp
+        let w0_dot = if cp.bias != T::zero() {
+            s * (gamma * cp.bias) - x.w0 * leak
+        } else {
+            Vec6::zeros()
+        };
+        let mut rho_dot = -cp
             .p
             .component_mul(&slope)
             .component_mul(&self.inv_mass)
             .component_mul(&self.gains.kv)
             .component_mul(&err.r); // (3.29)
+        if cp.rho_leak != T::zero() {
+            rho_dot -= x.rho * cp.rho_leak; // E10
+        }
         let z_hat_dot = match cp.z_source {
             ZSource::Observer => cp.observer.rate(&m.v, &x.z_hat),
             _ => Vec6::zeros(),
@@ -266,6 +350,7 @@ impl<T: Real> Controller<T> for Critic<T> {
             cmd,
             CriticState {
                 w: w_dot,
+                w0: w0_dot,
                 rho: rho_dot,
                 z_hat: z_hat_dot,
             },
@@ -273,7 +358,12 @@ impl<T: Real> Controller<T> for Critic<T> {
     }
 
     fn weights_norm(&self, x: &CriticState<T>) -> f64 {
-        x.w.norm().to_f64()
+        if self.params.bias != T::zero() {
+            let (w, w0) = (x.w.norm_squared(), x.w0.norm_squared());
+            (w + w0).sqrt().to_f64()
+        } else {
+            x.w.norm().to_f64()
+        }
     }
 }
 
@@ -335,5 +425,99 @@ mod tests {
         let s = Vector6::new(3.0, 4.0, 0.0, 0.0, 0.0, 0.0);
         let v = c.robust(&s);
         assert!((v[0] + 0.2 * 0.6).abs() < 1e-15 && (v[1] + 0.2 * 0.8).abs() < 1e-15);
+    }
+
+    fn at_rest() -> (Measurement<f64>, Truth<f64>, Setpoint<f64>) {
+        let m = Measurement {
+            q: Vector6::zeros(),
+            v: Vector6::zeros(),
+            lambda: Vector6::zeros(),
+        };
+        let truth = Truth {
+            z: Vector6::zeros(),
+            friction: Vector6::zeros(),
+        };
+        let sp = Setpoint {
+            desired: Desired {
+                q: Vector6::zeros(),
+                v: Vector6::zeros(),
+                a: Vector6::zeros(),
+            },
+            lambda_d: Vector6::zeros(),
+        };
+        (m, truth, sp)
+    }
+
+    /// E9: at perfect tracking (r = 0, rho = 0) the printed logistic gives R = P/2, so
+    /// s > 0 and the robust term pushes in -q (away from the object); an odd sigmoid
+    /// gives s = 0 and no push.
+    #[test]
+    fn the_logistic_critic_pushes_at_rest_and_an_odd_one_does_not() {
+        let (m, truth, sp) = at_rest();
+        for (squash, pushes) in [
+            (Squash::Logistic, true),
+            (Squash::Centered, false),
+            (Squash::Tanh, false),
+        ] {
+            let mut cfg = Config::default();
+            cfg.controller.squash = squash;
+            let p = cfg.validate().unwrap();
+            let c = p.controller().critic();
+            let (cmd, _) = c.evaluate(&c.initial_state(), &m, &truth, &sp);
+            if pushes {
+                assert!(cmd.robust.iter().all(|&v| v < -0.05), "{squash:?}: {cmd:?}");
+            } else {
+                assert_eq!(cmd.robust, Vector6::zeros(), "{squash:?}");
+            }
+        }
+    }
+
+    /// E11 and E10: sigma' of r instead of hbar, and the leakage of rho, enter rho'.
+    #[test]
+    fn slope_argument_and_rho_leakage_enter_rho_rate() {
+        let (mut m, truth, sp) = at_rest();
+        m.q = Vector6::repeat(-0.01); // e = -0.01, e' = 0, v = 0: r = -0.05
+        let mut cfg = Config::default();
+        cfg.controller.slope_of = SlopeOf::R;
+        cfg.controller.rho_leak = 2.0;
+        let p = cfg.validate().unwrap();
+        let c = p.controller().critic();
+        let mut x = c.initial_state();
+        x.rho = Vector6::repeat(0.3);
+        let (_, rate) = c.evaluate(&x, &m, &truth, &sp);
+        let r = -0.05;
+        let want = -logistic_slope(r) * c.inv_mass[0] * 20.0 * r - 2.0 * 0.3;
+        assert!((rate.rho[0] - want).abs() < 1e-15, "{} vs {want}", rate.rho[0]);
+        // With sigma'(hbar), hbar = v = 0: the slope is 1/4.
+        cfg.controller.slope_of = SlopeOf::Hbar;
+        let p = cfg.validate().unwrap();
+        let c = p.controller().critic();
+        let (_, rate) = c.evaluate(&x, &m, &truth, &sp);
+        let want = -0.25 * c.inv_mass[0] * 20.0 * r - 2.0 * 0.3;
+        assert!((rate.rho[0] - want).abs() < 1e-15);
+    }
+
+    /// The bias input: f_hat gains w0 bias and w0 learns Gamma bias s - kappa Gamma w0;
+    /// with bias = 0 its weights never move.
+    #[test]
+    fn bias_input_has_its_own_weights() {
+        let (m, truth, sp) = at_rest();
+        let mut cfg = Config::default();
+        cfg.controller.bias = 1.0;
+        let p = cfg.validate().unwrap();
+        let c = p.controller().critic();
+        let mut x = c.initial_state();
+        x.w0 = Vector6::repeat(0.1);
+        let (cmd, rate) = c.evaluate(&x, &m, &truth, &sp);
+        assert_eq!(cmd.nn, Vector6::repeat(-0.1));
+        let s0 = 0.25 * c.inv_mass[0] * 0.5; // sigma'(0) M^-1 P R, R = P/2
+        let want = 10.0 * s0 - 10.0 * 0.1;
+        assert!((rate.w0[0] - want).abs() < 1e-12, "{} vs {want}", rate.w0[0]);
+        cfg.controller.bias = 0.0;
+        let p = cfg.validate().unwrap();
+        let c = p.controller().critic();
+        let (cmd, rate) = c.evaluate(&x, &m, &truth, &sp);
+        assert_eq!(rate.w0, Vector6::zeros());
+        assert_eq!(cmd.nn, Vector6::zeros());
     }
 }

@@ -8,6 +8,9 @@ pub enum MassFormula {
     Reflected,
     /// `M = J_G / (gamma^2 + m)` as printed (6.1e-5 kg).
     AsPrinted,
+    /// `M = 1 kg` whatever `J_G`, `m`, `gamma`: the mass for which the paper's gains are
+    /// the critical damping it says they are (`Kv = 2 sqrt(Kp)` with `Kp = Kv Lambda`).
+    Unit,
 }
 
 impl MassFormula {
@@ -16,6 +19,7 @@ impl MassFormula {
         match self {
             MassFormula::Reflected => j_g / (gamma * gamma) + m,
             MassFormula::AsPrinted => j_g / (gamma * gamma + m),
+            MassFormula::Unit => 1.0,
         }
     }
 }

@@ -1,0 +1,134 @@
+"""The paper's Figs. 3-9, drawn so a reader can read them.
+
+The preset geometry is symmetric, so three pairs of axes carry the same numbers
+(``x1 = y1``, ``x2 = y3``, ``y2 = x3``): drawn on one axes they hide each other. Every
+time plot here has one panel per finger, its x axis solid and its y axis dashed, and a
+note that names the pairs. Lengths are in mm, forces in N, and each figure has one title.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from .._axes import AXES, N_FINGERS
+from ..plot import _pyplot
+from ..result import Result
+
+__all__ = ["FIGURES", "write"]
+
+#: name -> (case, controller, kind, title)
+FIGURES = {
+    "fig3": ("case1", "critic", "paths", "Fig. 3: paths, adaptive critic NN, Case 1"),
+    "fig4": ("case1", "critic", "errors", "Fig. 4: tracking errors, adaptive critic NN, Case 1"),
+    "fig5": ("case1", "pd", "paths", "Fig. 5: paths, PD, Case 1"),
+    "fig6": ("case1", "pd", "errors", "Fig. 6: tracking errors, PD, Case 1"),
+    "fig7": ("case2", "critic", "forces", "Fig. 7: forces, adaptive critic NN, Case 2"),
+    "fig8": ("case2", "pd", "forces", "Fig. 8: forces, PD, Case 2"),
+    "fig9": ("case2", "pd", "force_errors", "Fig. 9: force errors, PD, Case 2"),
+}
+
+
+def _pairs(values: np.ndarray) -> str:
+    """The axes whose logged curves coincide (to 1e-12 of the largest value)."""
+    scale = max(float(np.nanmax(np.abs(values))), 1e-300)
+    seen, groups = set(), []
+    for i in range(6):
+        if i in seen:
+            continue
+        same = [j for j in range(i + 1, 6) if np.nanmax(np.abs(values[:, i] - values[:, j])) <= 1e-12 * scale]
+        if same:
+            groups.append(" = ".join(AXES[k] for k in (i, *same)))
+            seen.update(same)
+    if not groups:
+        return "every axis differs"
+    return "identical curves (symmetric geometry): " + ", ".join(groups) + "; each is drawn in its own finger's panel"
+
+
+def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, ylabel: str,
+                 title: str, band: float | None = None) -> Any:
+    plt = _pyplot()
+    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.2), sharey=True, layout="constrained")
+    for i, a in enumerate(axs):
+        for j, style in ((0, "-"), (1, "--")):
+            k = 2 * i + j
+            a.plot(res.t, values[:, k], style, color=f"C{k}", lw=1.6, label=AXES[k])
+            if desired is not None:
+                a.plot(res.t, desired[:, k], ":", color="k", lw=1.0,
+                       label="desired" if j == 0 else None)
+        if band is not None:
+            for y in (-band, band):
+                a.axhline(y, color="0.5", lw=0.8, ls="-.", label="band" if y > 0 else None)
+        a.axhline(0.0, color="k", lw=0.5)
+        a.text(0.02, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.grid(True, alpha=0.3)
+        a.legend(loc="lower right", fontsize="small")
+    axs[0].set_ylabel(ylabel)
+    fig.suptitle(title)
+    fig.supxlabel(f"t [s]    ({_pairs(values)})", fontsize="small")
+    return fig
+
+
+def _paths(res: Result, title: str) -> Any:
+    plt = _pyplot()
+    points = np.broadcast_to(np.asarray(res.config.to_core()["contact"]["points"], float), 6) * 1e3
+    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.5), layout="constrained")
+    q, qd = res.q * 1e3, res.q_des * 1e3
+    for i, a in enumerate(axs):
+        ix, iy = 2 * i, 2 * i + 1
+        xs = [np.nanmin(q[:, ix]), np.nanmax(q[:, ix]), np.nanmin(qd[:, ix]), points[ix]]
+        ys = [np.nanmin(q[:, iy]), np.nanmax(q[:, iy]), np.nanmin(qd[:, iy]), points[iy]]
+        pad_x, pad_y = 0.05 * (max(xs) - min(xs)) + 0.5, 0.05 * (max(ys) - min(ys)) + 0.5
+        xlim, ylim = (min(xs) - pad_x, max(xs) + pad_x), (min(ys) - pad_y, max(ys) + pad_y)
+        a.fill([points[ix], xlim[1], xlim[1], xlim[0], xlim[0], points[ix]],
+               [ylim[0], ylim[0], ylim[1], ylim[1], points[iy], points[iy]],
+               color="0.9", zorder=0, label="object (x > xs or y > ys)")
+        a.set_xlim(*xlim)
+        a.set_ylim(*ylim)
+        a.plot(qd[:, ix], qd[:, iy], "k:", lw=1.2, label="desired")
+        a.plot(q[:, ix], q[:, iy], color="C0", lw=1.6, label="actual")
+        a.plot(points[ix], points[iy], "X", color="C3", ms=9, label="contact point")
+        a.text(0.02, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.set_xlabel(f"{AXES[ix]} [mm]")
+        a.set_ylabel(f"{AXES[iy]} [mm]")
+        a.grid(True, alpha=0.3)
+    axs[0].legend(loc="lower right", fontsize="small")
+    fig.suptitle(title)
+    return fig
+
+
+def figure(res: Result, kind: str, title: str) -> Any:
+    """One figure of ``kind`` (``paths``, ``errors``, ``forces``, ``force_errors``)."""
+    band = float(res.metrics["settling_band"]) * 1e3
+    if kind == "paths":
+        return _paths(res, title)
+    if kind == "errors":
+        return _time_panels(res, (res.q - res.q_des) * 1e3, None, "q - q_d [mm]", title, band)
+    if kind == "forces":
+        return _time_panels(res, res.force, res.force_des, "force lambda [N]", title)
+    if kind == "force_errors":
+        return _time_panels(res, res.force_des - res.force, None, "lambda_d - lambda [N]", title)
+    raise ValueError(f"unknown figure kind {kind!r}")
+
+
+def write(results: dict[tuple[str, str], Result], out: Path, suffix: str = "",
+          names: Sequence[str] = tuple(FIGURES)) -> list[Path]:
+    """Write the figures whose runs are in ``results`` to ``out``; the paths written."""
+    plt = _pyplot()
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name in names:
+        case, ctrl, kind, title = FIGURES[name]
+        if (case, ctrl) not in results:
+            continue
+        res = results[case, ctrl]
+        stopped = res.t[-1] < float(res.config.reference.duration)
+        note = f" (run stopped at {res.t[-1]:.3g} s: it ran away)" if stopped else ""
+        fig = figure(res, kind, title + suffix + note)
+        path = out / f"{name}.png"
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        paths.append(path)
+    return paths
