@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gripcore.paper import claims
+from gripcore.paper import claims, search
 from gripcore.paper.claims import NOT, PARTLY, REPRODUCED, Trajectory
 
 QS = 0.01  # every axis's contact point, m
@@ -149,13 +149,18 @@ def test_beats_pd_needs_every_claim_and_a_better_score():
     f_nn = traj(force=settle_at(10.3), force_des=0.5)
     f_pd = traj(force=lambda t: 0 * t, force_des=0.5)
     runs = {("case1", "critic"): nn1, ("case1", "pd"): pd1, ("case2", "critic"): f_nn, ("case2", "pd"): f_pd}
-    ok, why = claims.beats_pd(runs)
-    assert ok, why
+    answer, why = search.beats_pd(runs)
+    assert answer == "beats", why
+    # PD also reaches the force, 0.4 s after the path's end; the critic in 0.3 s: a match, not a win.
+    runs["case2", "pd"] = traj(force=settle_at(10.4), force_des=0.5)
+    assert search.beats_pd(runs)[0] == "matches"
+    runs["case2", "pd"] = traj(force=settle_at(10.7), force_des=0.5)
+    assert search.beats_pd(runs)[0] == "beats"
     runs["case2", "critic"] = traj(force=settle_at(11.5), force_des=0.5)
-    assert not claims.beats_pd(runs)[0]
+    assert search.beats_pd(runs)[0] == "no"
 
 
 def test_every_threshold_has_its_reason_in_the_module_doc():
     doc = claims.__doc__ or ""
-    for name in ("BAND_FRACTION", "CONVERGED_BY", "PD_FACTOR", "FORCE_TOLERANCE", "HORIZON", "FORCE_DWELL", "RUNAWAY"):
+    for name in ("BAND_PERCENT", "CONVERGED_BY", "PD_FACTOR", "FORCE_TOLERANCE", "HORIZON", "FORCE_DWELL", "RUNAWAY"):
         assert f":data:`{name}`" in doc, name

@@ -5,7 +5,7 @@ A judge reads a :class:`Trajectory` (the logged arrays a claim is about), so eac
 tested on a trajectory made by hand. Every threshold is a constant of this module, set
 once from the paper's words and the task, never from the results; each says why:
 
-- :data:`BAND_FRACTION` = 2 %: "close to zero" and "no damage" both mean within the core's
+- :data:`BAND_PERCENT` = 2 %: "close to zero" and "no damage" both mean within the core's
   settling band (``settling_band``: 2 % of the longest path, 0.97 mm with the preset geometry), the
   usual 2 % settling criterion of control engineering, on the task's own scale.
 - :data:`CONVERGED_BY` = 1 s: the paper's "within a very short time of 1 s".
@@ -33,8 +33,8 @@ import numpy as np
 from ..result import Result
 
 __all__ = [
-    "BAND_FRACTION", "CONVERGED_BY", "Claim", "FORCE_DWELL", "FORCE_TOLERANCE", "HORIZON",
-    "PD_FACTOR", "RUNAWAY", "SPECS", "TEXTS", "Trajectory", "VERDICTS", "approach_error", "evaluate",
+    "BAND_PERCENT", "CONVERGED_BY", "Claim", "FORCE_DWELL", "FORCE_TOLERANCE", "HORIZON",
+    "PD_FACTOR", "RUNAWAY", "SPECS", "at_horizon", "TEXTS", "Trajectory", "VERDICTS", "approach_error", "evaluate",
     "force_settling_time",
 ]
 
@@ -42,8 +42,8 @@ REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
 VERDICTS = (REPRODUCED, PARTLY, NOT)
 RANK = {REPRODUCED: 2, PARTLY: 1, NOT: 0, "n/a": -1}
 
-BAND_FRACTION = 0.02
-"""The band as a fraction of the longest path (the core's ``settling_band``)."""
+BAND_PERCENT = 2
+"""The band in % of the longest path (the core's ``settling_band``, which the judges read)."""
 CONVERGED_BY = 1.0
 """s: the paper's "within about 1 s"."""
 PD_FACTOR = 2.0
@@ -153,8 +153,12 @@ class Trajectory:
         return float(np.max(self.q - self.points))
 
 
-def _traj(x: "Result | Trajectory") -> Trajectory:
+def at_horizon(x: "Result | Trajectory") -> Trajectory:
+    """The trajectory a judge reads: ``x`` up to :data:`HORIZON`."""
     return (x if isinstance(x, Trajectory) else Trajectory.from_result(x)).upto(HORIZON)
+
+
+_traj = at_horizon
 
 
 def approach_error(x: "Result | Trajectory") -> float:
@@ -356,33 +360,3 @@ def evaluate(runs: Mapping[tuple[str, str], "Result | Trajectory"]) -> list[Clai
             continue
         out.append(judge(*(runs[k] for k in needed)))
     return out
-
-
-def beats_pd(runs: Mapping[tuple[str, str], "Result | Trajectory"]) -> tuple[bool, str]:
-    """Beyond the paper: does the critic beat PD on C1, C2 and C4? C1 is already a
-    comparison (in the band and at most 1/PD_FACTOR of PD's error); on C2 and C4 the
-    critic must be *reproduced* and PD, judged by the same judge, must not be
-    (or score worse: C2's worst excursion after touching, C4's settling time). Returns the
-    answer and why, with the scores."""
-    need = [("case1", "critic"), ("case1", "pd"), ("case2", "critic"), ("case2", "pd")]
-    if any(k not in runs for k in need):
-        return False, "a run diverged"
-    for k in need:
-        a = runaway(runs[k])
-        if a is not None:
-            return False, f"{k[0]} {k[1]} ran away at t = {a[0]:.3g} s"
-        if _traj(runs[k]).t[-1] < HORIZON - 1e-9:
-            return False, f"{k[0]} {k[1]} shorter than the horizon"
-    c1 = tracking_converges(runs["case1", "critic"], runs["case1", "pd"])
-    e_pd = approach_error(runs["case1", "pd"])
-    why = [f"C1 {c1.verdict}, {c1.score * 1e3:.3g} mm (PD {e_pd * 1e3:.3g} mm)"]
-    ok = c1.verdict == REPRODUCED
-    for key, judge, case in (("C2", stops_at_contact, "case1"), ("C4", force_reached, "case2")):
-        nn, pd = judge(runs[case, "critic"]), judge(runs[case, "pd"])
-        wins = nn.verdict == REPRODUCED and (
-            RANK[pd.verdict] < RANK[nn.verdict] or (np.isfinite(nn.score) and not nn.score >= pd.score)
-        )
-        ok = ok and wins
-        unit, scale = ("mm", 1e3) if key == "C2" else ("s", 1.0)
-        why.append(f"{key} {nn.verdict}, {nn.score * scale:.3g} {unit} (PD {pd.verdict}, {pd.score * scale:.3g} {unit})")
-    return ok, "; ".join(why)

@@ -62,7 +62,7 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
             for y in (-band, band):
                 a.axhline(y, color="0.5", lw=0.8, ls="-.", label="band" if y > 0 else None)
         a.axhline(0.0, color="k", lw=0.5)
-        a.text(0.02, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
         a.grid(True, alpha=0.3)
         a.legend(loc="lower right", fontsize="small")
     axs[0].set_ylabel(ylabel)
@@ -90,7 +90,7 @@ def _paths(res: Result, title: str) -> Any:
         a.plot(qd[:, ix], qd[:, iy], "k:", lw=1.2, label="desired")
         a.plot(q[:, ix], q[:, iy], color="C0", lw=1.6, label="actual")
         a.plot(points[ix], points[iy], "X", color="C3", ms=9, label="contact point")
-        a.text(0.02, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
         a.set_xlabel(f"{AXES[ix]} [mm]")
         a.set_ylabel(f"{AXES[iy]} [mm]")
         a.grid(True, alpha=0.3)

@@ -12,8 +12,10 @@ search and its budget, fixed in advance:
   one full run), outside the budget: each subset is screened over the first
   :data:`diagnosis.SERIES_T_END` s of Case 1 (15 runs), where the printed critic has
   already run away, and a subset that survives the screen is named as such, not judged;
-- "beats PD" is :func:`claims.beats_pd`: C1 reproduced (in the band and at most 1/2 of
-  PD's error), and on C2 and C4 the critic reproduced and PD, judged alike, worse.
+- "beats PD" is :func:`beats_pd`: C1 reproduced (in the band and at most 1/2 of
+  PD's error), and on C2 and C4 the critic reproduced and PD, judged alike, either not
+  or with a score at least twice the critic's (:func:`compare`); "matches" when
+  the critic reproduces C1 and is only as good as PD on C2 or C4.
 
 The answer is the smallest size at which some subset beats PD at some reading, with every
 subset of that size that does, or the statement that none of the 16 does.
@@ -31,7 +33,7 @@ from . import claims as _claims
 from . import diagnosis
 from .jobs import Job, Outcome
 
-__all__ = ["SWITCHES", "Search", "analyse", "jobs", "subsets"]
+__all__ = ["SWITCHES", "Search", "analyse", "beats_pd", "compare", "jobs", "subsets"]
 
 #: (field, alternative value, label, reason): one alternative per switch, fixed in advance.
 SWITCHES = (
@@ -43,6 +45,56 @@ SWITCHES = (
     ("controller.bias", 1.0, "bias = 1", "a unit constant input: the identity basis has no constant term"),
 )
 FULL_READINGS = ("reflected", "unit")
+
+
+def compare(key: str, nn: _claims.Claim, pd: _claims.Claim, path_end: float = 10.0) -> str:
+    """The critic against PD on one claim, both judged by the same judge: ``"beats"`` (the
+    critic reproduced and PD not, or both and the critic's score better by
+    :data:`claims.PD_FACTOR`, the same "significantly" as C1), ``"matches"`` (both reproduced,
+    not by the factor) or ``"loses"``. C4's score counts from the path's end."""
+    if nn.verdict != _claims.REPRODUCED:
+        return "loses"
+    if pd.verdict != _claims.REPRODUCED:
+        return "beats"
+    a, b = nn.score, pd.score
+    if key == "C4":
+        a, b = a - path_end, b - path_end
+    return "beats" if a * _claims.PD_FACTOR <= b else "matches"
+
+
+def beats_pd(runs: Mapping[tuple[str, str], "Result | _claims.Trajectory"]) -> tuple[str, str]:
+    """Beyond the paper: does the critic beat PD on C1, C2 and C4? C1 is itself a
+    comparison (in the band and at most 1/PD_FACTOR of PD's error); C2 and C4 by
+    :func:`compare`. ``"beats"`` if it beats PD on all three, ``"matches"`` if it
+    reproduces C1 and beats or matches PD on C2 and C4, else ``"no"``; and why, with the
+    scores (C1: error after 1 s; C2: worst excursion after touching; C4: settling time)."""
+    need = [("case1", "critic"), ("case1", "pd"), ("case2", "critic"), ("case2", "pd")]
+    if any(k not in runs for k in need):
+        return "no", "a run diverged"
+    for k in need:
+        a = _claims.runaway(runs[k])
+        if a is not None:
+            return "no", f"{k[0]} {k[1]} ran away at t = {a[0]:.3g} s"
+        if _claims.at_horizon(runs[k]).t[-1] < _claims.HORIZON - 1e-9:
+            return "no", f"{k[0]} {k[1]} shorter than the horizon"
+    c1 = _claims.tracking_converges(runs["case1", "critic"], runs["case1", "pd"])
+    e_pd = _claims.approach_error(runs["case1", "pd"])
+    why = [f"C1 {c1.verdict}, {c1.score * 1e3:.3g} mm (PD {e_pd * 1e3:.3g} mm)"]
+    results = []
+    path_end = _claims.at_horizon(runs["case2", "critic"]).path_end
+    for key, judge, case in (("C2", _claims.stops_at_contact, "case1"), ("C4", _claims.force_reached, "case2")):
+        nn, pd = judge(runs[case, "critic"]), judge(runs[case, "pd"])
+        results.append(compare(key, nn, pd, path_end))
+        unit, scale = ("mm", 1e3) if key == "C2" else ("s", 1.0)
+        why.append(f"{key} {results[-1]}: {nn.verdict}, {nn.score * scale:.3g} {unit} "
+                   f"(PD {pd.verdict}, {pd.score * scale:.3g} {unit})")
+    if c1.verdict == _claims.REPRODUCED and all(r == "beats" for r in results):
+        answer = "beats"
+    elif c1.verdict == _claims.REPRODUCED and all(r in ("beats", "matches") for r in results):
+        answer = "matches"
+    else:
+        answer = "no"
+    return answer, "; ".join(why)
 
 
 def subsets() -> list[tuple[int, ...]]:
@@ -76,7 +128,7 @@ class Row:
     sub: tuple[int, ...]
     reading: str
     verdicts: dict[str, str]
-    beats: bool
+    beats: str
     why: str
 
 
@@ -85,6 +137,7 @@ class Search:
     rows: list[Row]
     winners: list[Row]
     size: int | None
+    near: list[Row]
     screen: list[tuple[tuple[int, ...], str, bool]]
 
 
@@ -103,7 +156,7 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
                 elif (case, "critic") in base:
                     runs[case, "critic"] = base[case, "critic"]
             cl = {c.key: c.verdict for c in _claims.evaluate(runs)}
-            beats, why = _claims.beats_pd(runs)
+            beats, why = beats_pd(runs)
             rows.append(Row(sub, name, cl, beats, why))
     screen = []
     for sub in subsets():
@@ -113,9 +166,12 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
             continue
         text, away = diagnosis.screen_text(o)
         screen.append((sub, text, away))
-    winners = [r for r in rows if r.beats]
+    winners = [r for r in rows if r.beats == "beats"]
     size = min((len(r.sub) for r in winners), default=None)
-    return Search(rows, [r for r in winners if len(r.sub) == size], size, screen)
+    near = [r for r in rows if r.beats == "matches"]
+    near_size = min((len(r.sub) for r in near), default=None)
+    return Search(rows, [r for r in winners if len(r.sub) == size], size,
+                  [r for r in near if len(r.sub) == near_size], screen)
 
 
 def report_lines(s: Search) -> list[str]:
@@ -131,12 +187,12 @@ def report_lines(s: Search) -> list[str]:
     ]
     lines += [f"| `{f}` | `{v}` | {why} |" for f, v, _, why in SWITCHES]
     lines += ["", summary_lines(s)[0], "",
-              "| changes | reading | C1 | C2 | C3 | C4 | C5 | beats PD on C1, C2, C4 | why |",
+              "| changes | reading | C1 | C2 | C3 | C4 | C5 | against PD on C1, C2, C4 | why |",
               "|---|---|---|---|---|---|---|---|---|"]
     for r in s.rows:
         v = r.verdicts
         lines.append(f"| {label(r.sub)} | {r.reading} | {v.get('C1')} | {v.get('C2')} | {v.get('C3')} | "
-                     f"{v.get('C4')} | {v.get('C5')} | {'**yes**' if r.beats else 'no'} | {r.why} |")
+                     f"{v.get('C4')} | {v.get('C5')} | {'**' + r.beats + '**' if r.beats != 'no' else 'no'} | {r.why} |")
     lines += ["", f"The as-printed reading, screened over the first {diagnosis.SERIES_T_END:g} s of Case 1 "
               f"(dt = {diagnosis.SCREEN_DT:g} s):", "", "| changes | screen | runs away |", "|---|---|---|"]
     lines += [f"| {label(sub)} | {text} | {'yes' if away else 'no'} |" for sub, text, away in s.screen]
@@ -148,14 +204,17 @@ def report_lines(s: Search) -> list[str]:
 
 
 def summary_lines(s: Search) -> list[str]:
+    n = len({r.sub for r in s.rows})
     if s.size is None:
-        n = len({r.sub for r in s.rows})
-        first = (f"Beyond the paper: none of the {n} subsets of the critic's four switches makes the "
-                 f"critic beat PD on C1, C2 and C4 at the reflected or unit reading (search and budget "
-                 f"in report.md).")
+        first = (f"Beyond the paper (not the paper's controller): none of the {n} subsets of the critic's "
+                 f"four switches makes it beat PD on C1, C2 and C4 at the reflected or unit reading")
+        if s.near:
+            r = min(s.near, key=lambda r: len(r.sub))
+            first += (f". Closest, with {len(r.sub)} switch(es): {label(r.sub)} at `{r.reading}`, which "
+                      f"matches PD: {r.why}")
+        first += " (search and budget in report.md)."
     else:
-        names = "; ".join(f"{label(r.sub)} ({r.reading})" for r in s.winners)
-        first = (f"Beyond the paper: the smallest change under which the critic beats PD on C1, C2 and "
-                 f"C4 has {s.size} switch(es): {names} (search and budget in report.md).")
+        names = "; ".join(f"{label(r.sub)} at `{r.reading}` ({r.why})" for r in s.winners)
+        first = (f"Beyond the paper (not the paper's controller): the smallest change under which the critic "
+                 f"beats PD on C1, C2 and C4 has {s.size} switch(es): {names} (search and budget in report.md).")
     return [first]
-

@@ -1,0 +1,139 @@
+"""The runs of the reproduction: the readings of the mass (3.7a) with the step each needs,
+the documented variants, and the jobs that run them (:mod:`.jobs`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping, Optional, Sequence
+
+from ..config import Config
+from ..result import Result
+from . import diagnosis, presets
+from .jobs import Job, Outcome
+
+__all__ = ["CASES", "CONTROLLERS", "DEFAULT_READING", "READINGS", "Reading", "SENSITIVITY", "VARIANTS",
+           "Variant", "config", "reading_jobs", "runs", "step_check_jobs", "variant_jobs"]
+
+CASES = {"case1": presets.paper_case1, "case2": presets.paper_case2}
+CONTROLLERS = ("critic", "pd", "exact")
+LOG_INTERVAL = 0.01
+"""s: every run logs every 10 ms (``log_every`` follows from its step)."""
+
+
+@dataclass(frozen=True)
+class Reading:
+    """A reading of the mass (3.7a) and the steps its dynamics need.
+
+    ``dt``: the RK4 step of PD and exact; ``dt_critic``: the critic's (its robust term
+    adds a rate ``K / (eps M)``); ``critic_t_end``: ``None`` for the full run, or a
+    shorter one when the critic runs away (judged by :data:`claims.RUNAWAY`)."""
+
+    name: str
+    formula: str
+    text: str
+    dt: float
+    dt_critic: float
+    critic_t_end: Optional[float] = None
+
+    def overrides(self, controller: str) -> dict[str, object]:
+        dt = self.dt_critic if controller == "critic" else self.dt
+        over: dict[str, object] = {"gripper.mass_formula": self.formula, "sim.dt": dt,
+                                   "sim.log_every": max(1, int(round(LOG_INTERVAL / dt)))}
+        if controller == "critic" and self.critic_t_end is not None:
+            over["sim.t_end"] = self.critic_t_end
+            over["sim.log_every"] = max(1, int(round(1e-3 / dt)))
+        return over
+
+
+READINGS = (
+    Reading("reflected", "reflected", "M = J_G/gamma^2 + m = 70.7 kg (gripcore's default)", 1e-3, 1e-3),
+    Reading("as-printed", "as-printed", "M = J_G/(gamma^2 + m) = 6.1e-5 kg, as printed (E1)", 5e-6, 5e-7,
+            critic_t_end=diagnosis.SCREEN_T_END),
+    Reading("unit", "unit", "M = 1 kg: the mass for which Kv = 2 sqrt(Kp) is critical damping", 1e-3, 1e-3),
+)
+DEFAULT_READING = "reflected"
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A documented change applied to the presets: ``overrides`` to every controller,
+    ``critic_overrides`` to the critic only."""
+
+    label: str
+    why: str
+    overrides: Mapping[str, object] = field(default_factory=dict)
+    critic_overrides: Mapping[str, object] = field(default_factory=dict)
+    controllers: Sequence[str] = CONTROLLERS
+
+
+BASE = Variant("gripcore defaults", "the presets as documented (reflected mass, standard LuGre)")
+
+#: The as-printed friction sign (E2) at the default reading (E1 is a reading).
+VARIANTS = (
+    Variant("E2: printed friction sign", "+(sigma0 - sigma1|v|/g) z in the dynamics, pushing along the motion",
+            {"friction.sign": "as-printed"}),
+)
+
+#: One documented change at a time of a value the paper does not give (critic only).
+SENSITIVITY = (
+    Variant("kappa = 0 (no leakage)", "the paper's -Gamma W term pins W near phi s^T", {}, {"controller.kappa": 0.0}),
+    Variant("kappa = 0, Gamma = 1e6", "leakage off and a learning rate that moves W on the task's scale", {}, {"controller.kappa": 0.0, "controller.Gamma": 1e6}),
+    Variant("Gamma = 1e4", "a faster learning rate with the paper's leakage; the leakage rate kappa Gamma = 1e4/s needs dt = 1e-4 s", {}, {"controller.Gamma": 1e4, "sim.dt": 1e-4, "sim.log_every": 100}),
+    Variant("K = 0 (no robust term)", "the NN and critic alone", {}, {"controller.K": 0.0}),
+    Variant("K = 2 N", "a robust gain ten times the friction bound", {}, {"controller.K": 2.0}),
+    Variant("P = 0 (no critic signal)", "R = rho = 0", {}, {"controller.P": 0.0}),
+    Variant("eps = 0 (printed switching law)", "v = -K s / norm(s) (E6)", {}, {"controller.eps": 0.0}),
+    Variant("basis = tanh", "a saturating basis", {}, {"controller.basis": "tanh"}),
+    Variant("z_source = observer", "z from a LuGre observer instead of the plant (E8)", {}, {"controller.z_source": "observer"}),
+    Variant("reference = min_jerk", "a smooth path instead of the velocity step at t = 0", {"reference.kind": "min_jerk"}),
+)
+
+
+def config(case: str, controller: str, reading: Reading, over: Mapping[str, object] = {}) -> Config:
+    """The preset of ``case`` with ``controller`` under ``reading``, then ``over``."""
+    cfg = CASES[case](controller=controller)
+    return cfg.replace_many({**reading.overrides(controller), **over})
+
+
+def reading_jobs(readings: Sequence[Reading]) -> list[Job]:
+    return [Job(f"reading/{r.name}/{case}/{ctrl}", "readings", config(case, ctrl, r))
+            for r in readings for case in CASES for ctrl in CONTROLLERS]
+
+
+def step_check_jobs(readings: Sequence[Reading]) -> list[Job]:
+    """Per reading: Case 2 PD (contact and force: the hardest) at half the step."""
+    out = []
+    for r in readings:
+        cfg = config("case2", "pd", r)
+        half = float(cfg.sim.dt) / 2
+        out.append(Job(f"step/{r.name}", "step check",
+                       cfg.replace_many({"sim.dt": half, "sim.log_every": 2 * int(cfg.sim.log_every)})))
+    return out
+
+
+def variant_jobs(variants: Sequence[Variant], part: str, reading: Reading) -> list[Job]:
+    out = []
+    for v in variants:
+        for case in CASES:
+            for ctrl in v.controllers:
+                over = dict(v.overrides)
+                if ctrl == "critic":
+                    over.update(v.critic_overrides)
+                out.append(Job(f"{part}/{v.label}/{case}/{ctrl}", part, config(case, ctrl, reading, over)))
+    return out
+
+
+def runs(outcomes: Mapping[str, Outcome], prefix: str) -> tuple[dict[tuple[str, str], Result], dict[tuple[str, str], str]]:
+    res, div = {}, {}
+    for case in CASES:
+        for ctrl in CONTROLLERS:
+            o = outcomes.get(f"{prefix}/{case}/{ctrl}")
+            if o is None:
+                continue
+            if o.result is not None:
+                res[case, ctrl] = o.result
+            else:
+                div[case, ctrl] = o.diverged or "diverged"
+    return res, div
+
+
