@@ -118,6 +118,28 @@ def screen_text(o: Outcome) -> tuple[str, bool]:
             emax > STROKE)
 
 
+def mechanism(d: "Diagnosis") -> str:
+    """What the one-change screen says drives the runaway, in words (only what it shows)."""
+    away = {a: x for a, _, _, x in d.changes}
+    if not away.get("as printed", False):
+        return "The printed critic does not run away within the screen."
+    m = mass(screen_config({}))
+    needs = [a for a in ("Gamma = 0", "P = 0") if away.get(a) is False]
+    keeps = [a for a in ("K = 0", "squash = centered", "rho_leak = 5", "slope_of = r", "bias = 1") if away.get(a)]
+    text = ""
+    if len(needs) == 2:
+        text = (f"The runaway needs both the NN's learning and the critic signal (Gamma = 0 or P = 0 stops "
+                f"it): in s = r + M^-1 sigma'(hbar) P R the critic term has a gain of up to M^-1 P / 4 = "
+                f"{0.25 / m:.2g} on R against 1 on r (M = {m:.2g} kg), so the weight update (3.26), "
+                f"W' = Gamma phi s^T, follows R and not the tracking error, and the NN's torque grows to "
+                f"thousands of newtons")
+        finals = [f for _, f, _ in d.series if f is not None]
+        text += (" while the finger goes away from the object (e1 < 0)." if finals and max(finals) < 0 else ".")
+    if keeps:
+        text += " It goes on with " + "; ".join(keeps) + "."
+    return text.strip()
+
+
 @dataclass
 class Diagnosis:
     series: list[tuple[float, Optional[float], str]] = field(default_factory=list)
@@ -268,7 +290,8 @@ def report_lines(d: Diagnosis) -> list[str]:
     lines += _table(["change", "what it removes", "outcome", "runs away"],
                     [[a, b, c, "yes" if x else "**no**"] for a, b, c, x in d.changes])
     stop = [a for a, _, _, x in d.changes if not x]
-    lines += ["", ("Within the screen the runaway stops with: " + "; ".join(stop) + "." if stop else
+    lines += ["", mechanism(d), ""]
+    lines += [("Within the screen the runaway stops with: " + "; ".join(stop) + "." if stop else
                    "No single change stops the runaway.")
               + " A screen is not a verdict: an error below the stroke at its end may still grow.", ""]
     lines += ["### E9: the critic pushes at rest", "",
@@ -305,6 +328,7 @@ def summary_lines(d: Diagnosis) -> list[str]:
     if d.changes:
         stop = [a for a, _, _, x in d.changes if not x]
         keep = [a for a, _, _, x in d.changes if x and a != "as printed"]
+        out.append("- " + mechanism(d))
         out.append(f"- One change at a time over the first {SERIES_T_END:g} s: " +
                    ("the runaway stops with " + "; ".join(stop) if stop else "no single change stops it") +
                    ("; it goes on with " + "; ".join(keep) if keep else "") + ".")

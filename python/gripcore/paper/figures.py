@@ -48,9 +48,10 @@ def _pairs(values: np.ndarray) -> str:
 
 
 def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, ylabel: str,
-                 title: str, band: float | None = None) -> Any:
+                 title: str, band: float | None = None, legend: str = "lower right") -> Any:
     plt = _pyplot()
-    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.2), sharey=True, layout="constrained")
+    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.2), sharey=True)
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.16, top=0.9, wspace=0.06)
     for i, a in enumerate(axs):
         for j, style in ((0, "-"), (1, "--")):
             k = 2 * i + j
@@ -64,17 +65,19 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
         a.axhline(0.0, color="k", lw=0.5)
         a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
         a.grid(True, alpha=0.3)
-        a.legend(loc="lower right", fontsize="small")
+        a.legend(loc=legend, fontsize="small")
     axs[0].set_ylabel(ylabel)
     fig.suptitle(title)
-    fig.supxlabel(f"t [s]    ({_pairs(values)})", fontsize="small")
+    fig.text(0.5, 0.08, "t [s]", ha="center")
+    fig.text(0.5, 0.015, _pairs(values), ha="center", fontsize="small", style="italic")
     return fig
 
 
 def _paths(res: Result, title: str) -> Any:
     plt = _pyplot()
     points = np.broadcast_to(np.asarray(res.config.to_core()["contact"]["points"], float), 6) * 1e3
-    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.5), layout="constrained")
+    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.5))
+    fig.subplots_adjust(left=0.05, right=0.99, bottom=0.12, top=0.9, wspace=0.22)
     q, qd = res.q * 1e3, res.q_des * 1e3
     for i, a in enumerate(axs):
         ix, iy = 2 * i, 2 * i + 1
@@ -107,9 +110,10 @@ def figure(res: Result, kind: str, title: str) -> Any:
     if kind == "errors":
         return _time_panels(res, (res.q - res.q_des) * 1e3, None, "q - q_d [mm]", title, band)
     if kind == "forces":
-        return _time_panels(res, res.force, res.force_des, "force lambda [N]", title)
+        return _time_panels(res, res.force, res.force_des, "force lambda [N]", title, legend="upper center")
     if kind == "force_errors":
-        return _time_panels(res, res.force_des - res.force, None, "lambda_d - lambda [N]", title)
+        return _time_panels(res, res.force_des - res.force, None, "lambda_d - lambda [N]", title,
+                            legend="upper center")
     raise ValueError(f"unknown figure kind {kind!r}")
 
 

@@ -88,15 +88,22 @@ class _Bar:
 
 
 def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool = True,
-             desc: str = "reproduce", run: Callable[[Config], Result] = simulate) -> dict[str, Outcome]:
-    """Run ``jobs`` on ``threads`` workers (default: every core); ``name -> Outcome``."""
+             desc: str = "reproduce", run: Callable[[Config], Result] = simulate,
+             early: Sequence[str] = (), on_early: Optional[Callable[[dict[str, Outcome]], None]] = None,
+             ) -> dict[str, Outcome]:
+    """Run ``jobs`` on ``threads`` workers (default: every core); ``name -> Outcome``.
+
+    The jobs named in ``early`` run first; once they are done ``on_early`` is called with
+    the outcomes so far, in the calling thread, while the pool goes on with the rest (the
+    report draws its default figures there)."""
     names = [j.name for j in jobs]
     if len(set(names)) != len(names):
         raise ValueError("job names must be unique")
     groups: dict[str, list[Job]] = {}
     for j in jobs:
         groups.setdefault(_key(j.cfg), []).append(j)
-    unique = sorted(groups.values(), key=lambda g: -cost(g[0].cfg))
+    first = set(early)
+    unique = sorted(groups.values(), key=lambda g: (not any(j.name in first for j in g), -cost(g[0].cfg)))
     bar = _Bar(len(unique), desc, progress)
     lock = threading.Lock()
     running: set[str] = set()
@@ -124,11 +131,17 @@ def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool 
         warnings.simplefilter("ignore")  # the core's warnings stay on each Result
         with ThreadPoolExecutor(max_workers=workers) as pool:
             futures = [pool.submit(one, g) for g in unique]
+            called = on_early is None
             try:
                 for f in as_completed(futures):
                     group, res, div, seconds = f.result()
                     for j in group:
                         out[j.name] = Outcome(j, res, div, seconds if j is group[0] else 0.0)
+                    if not called and first <= set(out):
+                        called = True
+                        on_early(dict(out))  # type: ignore[misc]
             finally:
                 bar.close()
+    if on_early is not None and not called:
+        on_early(dict(out))
     return out

@@ -60,7 +60,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         jobs += diagnosis.jobs()
         jobs += search.jobs(READINGS, config)
     threads = args.threads or os.cpu_count() or 1
-    outcomes = run_jobs(jobs, threads=threads, progress=not args.no_progress)
+    default_names = [j.name for j in reading_jobs([default])]
+    figs: dict[str, list[Path]] = {}
+    t_default_figs = [0.0]
+
+    def draw_default(done: dict) -> None:  # while the pool runs the long jobs
+        start = time.perf_counter()
+        figs["default reading (`reflected`)"] = figures.write(_runs(done, f"reading/{DEFAULT_READING}")[0], out)
+        t_default_figs[0] = time.perf_counter() - start
+
+    outcomes = run_jobs(jobs, threads=threads, progress=not args.no_progress,
+                        early=default_names, on_early=draw_default)
     t_runs = time.perf_counter()
     cpu: dict[str, float] = {}
     for o in outcomes.values():
@@ -71,13 +81,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     found = None if args.quick else search.analyse(outcomes, READINGS,
                                                    {r.name: _runs(outcomes, f"reading/{r.name}")[0] for r in READINGS})
     t_analysis = time.perf_counter()
-    figs = {"default reading (`reflected`)": figures.write(_runs(outcomes, f"reading/{DEFAULT_READING}")[0], out)}
     if best != DEFAULT_READING:
         figs[f"closest reading (`{best}`)"] = figures.write(
             _runs(outcomes, f"reading/{best}")[0], out / best, suffix=f" ({best} mass)")
     t_figs = time.perf_counter()
-    timings = {"runs (one pool, all parts)": t_runs - t0, "judging and diagnosis": t_analysis - t_runs,
-               "figures": t_figs - t_analysis}
+    timings = {"runs (one pool, all parts)": t_runs - t0,
+               "default figures (drawn while the pool ran)": t_default_figs[0],
+               "judging and diagnosis": t_analysis - t_runs,
+               "figures of the closest reading": t_figs - t_analysis}
     rep = Report(args.quick, verdicts, outcomes, readings, best, diag, found, timings, cpu, figs, threads)
     text = write_report(rep, out)
     timings["total"] = time.perf_counter() - t0
