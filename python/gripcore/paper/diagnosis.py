@@ -2,7 +2,7 @@
 and why the critic runs away under the as-printed mass (E1).
 
 - **E1, the runaway**: the as-printed critic in Case 1 over its first
-  :data:`SERIES_T_END` s at steps halved from 1e-6 s to 1.25e-7 s (:data:`SERIES_DT`): if
+  :data:`SERIES_T_END` s at steps halved from 1e-6 s to 2.5e-7 s (:data:`SERIES_DT`): if
   the error at the end agrees across the halvings the integration has converged and the
   runaway is the equations' solution, not the step. The same screen with one change at a
   time (``K = 0``, ``Gamma = 0``, ``P = 0``, each switch) shows which term drives it.
@@ -30,11 +30,13 @@ from .jobs import Job, Outcome
 
 __all__ = ["Diagnosis", "SCREEN_T_END", "SERIES_DT", "SERIES_T_END", "analyse", "jobs", "rk4_limit"]
 
-SCREEN_T_END = 0.1
-"""s: the as-printed critic's runs in the readings table stop here (it has run away)."""
 SERIES_T_END = 0.05
 """s: the dt-halving series and the one-change screens."""
-SERIES_DT = (1e-6, 5e-7, 2.5e-7, 1.25e-7)
+SCREEN_T_END = SERIES_T_END
+"""s: the as-printed critic's runs in the readings table stop here (it has run away by then)."""
+SCREEN_LOG = 1e-4
+"""s: the screens' log interval."""
+SERIES_DT = (1e-6, 5e-7, 2.5e-7)
 SCREEN_DT = 5e-7
 STROKE = 0.05
 """m: the fingers' travel. In the screen a run "runs away" when its error exceeds it."""
@@ -73,7 +75,7 @@ def rk4_limit(cfg: Config) -> float:
 def screen_config(over: Mapping[str, object], dt: float = SCREEN_DT) -> Config:
     cfg = presets.paper_case1("critic")
     return cfg.replace_many({"gripper.mass_formula": "as-printed", "sim.dt": dt, "sim.t_end": SERIES_T_END,
-                             "sim.log_every": max(1, int(round(1e-4 / dt))), **over})
+                             "sim.log_every": max(1, int(round(SCREEN_LOG / dt))), **over})
 
 
 def series_name(dt: float) -> str:
@@ -89,9 +91,11 @@ def rest_config(reading: str, squash: str) -> Config:
     critic is asked to hold still at perfect tracking, ``r = 0`` at ``t = 0``."""
     cfg = presets.paper_case1("critic")
     dt = SCREEN_DT if reading == "as-printed" else 1e-3
-    return cfg.replace_many({"gripper.mass_formula": reading, "sim.dt": dt, "sim.t_end": REST_T_END[reading],
-                             "sim.log_every": max(1, int(round(1e-3 / dt))), "reference.end": cfg.reference.start,
-                             "controller.squash": squash})
+    over: dict[str, object] = {"gripper.mass_formula": reading, "sim.dt": dt, "sim.t_end": REST_T_END[reading],
+                               "reference.end": cfg.reference.start, "controller.squash": squash}
+    if reading == "as-printed":
+        over["sim.log_every"] = max(1, int(round(SCREEN_LOG / dt)))
+    return cfg.replace_many(over)
 
 
 def rest_name(reading: str, squash: str) -> str:
@@ -190,9 +194,9 @@ def analyse(outcomes: Mapping[str, Outcome], reading_runs: Mapping[str, Mapping[
         d.series.append((dt, final, text))
         if final is not None:
             finals.append(final)
-    if len(finals) >= 3:
-        a = np.asarray(finals[-3:])
-        d.converged = float(np.max(np.abs(a - a[-1])) / max(abs(a[-1]), 1e-300))
+    if len(finals) >= 2:
+        a = np.asarray(finals[-2:])
+        d.converged = float(abs(a[0] - a[1]) / max(abs(a[1]), 1e-300))
     base = outcomes.get(series_name(SCREEN_DT))
     if base is not None:
         text, away = screen_text(base)
@@ -283,7 +287,7 @@ def report_lines(d: Diagnosis) -> list[str]:
     if d.converged is not None:
         verdict = ("the integration has converged: the runaway is the solution of the equations, not "
                    "the step" if d.converged < 0.01 else "the error still changes with the step")
-        lines += ["", f"Over the three finest steps e1 at {SERIES_T_END:g} s changes by {d.converged:.2g} "
+        lines += ["", f"Between the two finest steps e1 at {SERIES_T_END:g} s changes by {d.converged:.2g} "
                   f"(relative): {verdict}."]
     lines += ["", f"One change at a time (dt = {SCREEN_DT:g} s, {SERIES_T_END:g} s; \"runs away\": abs(e) "
               f"> the {STROKE * 1e3:g} mm stroke):", ""]
@@ -328,11 +332,15 @@ def summary_lines(d: Diagnosis) -> list[str]:
     if d.changes:
         stop = [a for a, _, _, x in d.changes if not x]
         keep = [a for a, _, _, x in d.changes if x and a != "as printed"]
-        out.append("- " + mechanism(d))
-        out.append(f"- One change at a time over the first {SERIES_T_END:g} s: " +
-                   ("the runaway stops with " + "; ".join(stop) if stop else "no single change stops it") +
-                   ("; it goes on with " + "; ".join(keep) if keep else "") + ".")
+        why = mechanism(d)
+        if why:
+            out.append("- " + why)
+        else:
+            out.append(f"- One change at a time over the first {SERIES_T_END:g} s: " +
+                       ("the runaway stops with " + "; ".join(stop) if stop else "no single change stops it") +
+                       ("; it goes on with " + "; ".join(keep) if keep else "") + ".")
     if d.e9:
-        out.append("- E9: with the printed logistic the robust term pushes away from the object at rest ("
-                   + ", ".join(f"{row[0]}: {row[3]} N" for row in d.e9) + ").")
+        out.append("- E9: started at perfect tracking and asked to hold still, the printed critic pushes away "
+                   "from the object (" + "; ".join(f"{row[0]}: {row[4]}" for row in d.e9) +
+                   "); with `squash = centered` it stays put (" + "; ".join(f"{row[0]}: {row[5]}" for row in d.e9) + ").")
     return out

@@ -12,7 +12,7 @@ from . import diagnosis, presets
 from .jobs import Job, Outcome
 
 __all__ = ["CASES", "CONTROLLERS", "DEFAULT_READING", "READINGS", "Reading", "SENSITIVITY", "VARIANTS",
-           "Variant", "config", "reading_jobs", "runs", "step_check_jobs", "variant_jobs"]
+           "STEP_CHECK_T_END", "Variant", "config", "reading_jobs", "runs", "step_check_jobs", "variant_jobs"]
 
 CASES = {"case1": presets.paper_case1, "case2": presets.paper_case2}
 CONTROLLERS = ("critic", "pd", "exact")
@@ -41,7 +41,7 @@ class Reading:
                                    "sim.log_every": max(1, int(round(LOG_INTERVAL / dt)))}
         if controller == "critic" and self.critic_t_end is not None:
             over["sim.t_end"] = self.critic_t_end
-            over["sim.log_every"] = max(1, int(round(1e-3 / dt)))
+            over["sim.log_every"] = max(1, int(round(diagnosis.SCREEN_LOG / dt)))
         return over
 
 
@@ -100,13 +100,22 @@ def reading_jobs(readings: Sequence[Reading]) -> list[Job]:
             for r in readings for case in CASES for ctrl in CONTROLLERS]
 
 
+STEP_CHECK_T_END = {"as-printed": 1.0}
+"""s: the step check's window where a full run at half the step would cost minutes (the
+as-printed reading: 1 s, its fastest transient); else the whole horizon."""
+
+
 def step_check_jobs(readings: Sequence[Reading]) -> list[Job]:
-    """Per reading: Case 2 PD (contact and force: the hardest) at half the step."""
+    """Per reading: Case 2 PD (contact and force: the hardest) at its step and at half of
+    it, over :data:`STEP_CHECK_T_END` (the full-length run at its step is the reading's own)."""
     out = []
     for r in readings:
         cfg = config("case2", "pd", r)
+        if r.name in STEP_CHECK_T_END:
+            cfg = cfg.replace("sim.t_end", STEP_CHECK_T_END[r.name])
         half = float(cfg.sim.dt) / 2
-        out.append(Job(f"step/{r.name}", "step check",
+        out.append(Job(f"step/{r.name}/dt", "step check", cfg))
+        out.append(Job(f"step/{r.name}/half", "step check",
                        cfg.replace_many({"sim.dt": half, "sim.log_every": 2 * int(cfg.sim.log_every)})))
     return out
 

@@ -109,21 +109,20 @@ def judges_table() -> str:
 def step_table(readings: Sequence[Reading], outcomes: Mapping[str, Outcome]) -> str:
     rows = []
     for r in readings:
-        full = outcomes.get(f"reading/{r.name}/case2/pd")
-        half = outcomes.get(f"step/{r.name}")
+        full, half = outcomes.get(f"step/{r.name}/dt"), outcomes.get(f"step/{r.name}/half")
         cfg = config("case2", "critic", r)
         lim, lim_c = diagnosis.rk4_limit(config("case2", "pd", r)), diagnosis.rk4_limit(cfg)
         if full is None or full.result is None or half is None or half.result is None:
             diff = "not run" if half is None else "diverged"
         else:
             a, b = full.result, half.result
-            d = [abs(_claims.approach_error(a) - _claims.approach_error(b)),
-                 abs(_claims.Trajectory.from_result(a).overshoot() - _claims.Trajectory.from_result(b).overshoot())]
-            df = float(np.max(np.abs(a.metrics["final_force_error"] - b.metrics["final_force_error"])))
-            diff = f"{max(d) * 1e9:.3g} nm; final force {df:.2g} N"
+            n = min(len(a.t), len(b.t))
+            dq = float(np.max(np.abs(a.q[:n] - b.q[:n])))
+            df = float(np.max(np.abs(a.force[:n] - b.force[:n])))
+            diff = f"{a.t[-1]:.3g} s: max abs dq {dq * 1e9:.3g} nm, max abs d lambda {df:.2g} N"
         rows.append([r.name, f"{r.dt:g} (limit {lim:.2g})", f"{r.dt_critic:g} (limit {lim_c:.2g})", diff])
     return table(["reading", "dt PD, exact [s] (RK4 limit of the fastest pole)", "dt critic [s]",
-                  "PD Case 2 at dt vs dt/2: approach error, max(q - qs)"], rows)
+                  "PD Case 2 at dt vs dt/2, over the first"], rows)
 
 
 def sensitivity_table(rows_in: Sequence[tuple[Variant, Mapping[tuple[str, str], Result]]],
@@ -266,8 +265,12 @@ def readme_section(rep: Report) -> str:
         "",
     ]
     for r in rep.readings:
-        cl = rep.verdicts[r.name]
-        lines.append(f"- `{r.name}`: " + "; ".join(f"{c.key} {c.measured}" for c in cl if c.key in ("C1", "C2", "C4")) + ".")
+        seen: list[str] = []
+        for c in rep.verdicts[r.name]:
+            if c.key in ("C1", "C2", "C4", "C5") and c.measured not in seen:
+                seen.append(c.measured)
+        keys = {m: [c.key for c in rep.verdicts[r.name] if c.measured == m] for m in seen}
+        lines.append(f"- `{r.name}`: " + "; ".join(f"{'/'.join(keys[m])}: {m}" for m in seen) + ".")
     lines += ["", f"No reading reproduces all five claims; closest: `{rep.best}`." if all(
         any(c.verdict != _claims.REPRODUCED for c in cl) for cl in rep.verdicts.values()) else
         f"Closest: `{rep.best}`.", ""]

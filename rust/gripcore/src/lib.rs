@@ -76,7 +76,7 @@
 //! cfg.controller.kind = ControllerKind::Critic;
 //! let params = cfg.validate().expect("validated once, before the loop");
 //!
-//! // Built once; 1520 bytes on the stack in f32, 3024 in f64. Then it cannot fail.
+//! // Built once; 1552 bytes on the stack in f32, 3088 in f64. Then it cannot fail.
 //! let critic = params.controller().critic().embedded(); // z from its LuGre observer
 //! assert_eq!(critic.params.z_source, ZSource::Observer);
 //! let mut controller = SampledController::new(critic.cast::<f32>(), 1e-3);
