@@ -34,6 +34,9 @@ SERIES_T_END = 0.05
 """s: the dt-halving series and the one-change screens."""
 SCREEN_T_END = SERIES_T_END
 """s: the as-printed critic's runs in the readings table stop here (it has run away by then)."""
+SEARCH_SCREEN_T_END = 0.02
+"""s: the search's screen of each subset of switches under the as-printed mass: the printed
+critic passes the 50 mm stroke after about 7 ms (the series), so 20 ms tell a runaway."""
 SCREEN_LOG = 1e-4
 """s: the screens' log interval."""
 SERIES_DT = (1e-6, 5e-7, 2.5e-7)
@@ -48,7 +51,6 @@ CHANGES = (
     ("K = 0", {"controller.K": 0.0}, "no robust term"),
     ("Gamma = 0", {"controller.Gamma": 0.0}, "no NN learning (W stays 0)"),
     ("P = 0", {"controller.P": 0.0}, "no critic signal (R = 0)"),
-    ("Gamma = 0, K = 0", {"controller.Gamma": 0.0, "controller.K": 0.0}, "PD plus the critic's rho only"),
 )
 
 
@@ -72,9 +74,9 @@ def rk4_limit(cfg: Config) -> float:
     return RK4_LIMIT * mass(cfg) / rate
 
 
-def screen_config(over: Mapping[str, object], dt: float = SCREEN_DT) -> Config:
+def screen_config(over: Mapping[str, object], dt: float = SCREEN_DT, t_end: float = SERIES_T_END) -> Config:
     cfg = presets.paper_case1("critic")
-    return cfg.replace_many({"gripper.mass_formula": "as-printed", "sim.dt": dt, "sim.t_end": SERIES_T_END,
+    return cfg.replace_many({"gripper.mass_formula": "as-printed", "sim.dt": dt, "sim.t_end": t_end,
                              "sim.log_every": max(1, int(round(SCREEN_LOG / dt))), **over})
 
 
@@ -82,7 +84,7 @@ def series_name(dt: float) -> str:
     return f"diag/dt/{dt:g}"
 
 
-REST_T_END = {"reflected": 2.0, "unit": 2.0, "as-printed": SERIES_T_END}
+REST_T_END = {"reflected": 2.0, "unit": 2.0, "as-printed": SEARCH_SCREEN_T_END}
 """s: how long the critic is asked to hold still (E9)."""
 
 
@@ -289,7 +291,8 @@ def report_lines(d: Diagnosis) -> list[str]:
                    "the step" if d.converged < 0.01 else "the error still changes with the step")
         lines += ["", f"Between the two finest steps e1 at {SERIES_T_END:g} s changes by {d.converged:.2g} "
                   f"(relative): {verdict}."]
-    lines += ["", f"One change at a time (dt = {SCREEN_DT:g} s, {SERIES_T_END:g} s; \"runs away\": abs(e) "
+    lines += ["", f"One change at a time (dt = {SCREEN_DT:g} s; {SERIES_T_END:g} s, the switches over the "
+              f"search's {SEARCH_SCREEN_T_END:g} s screen, the time is in each row; \"runs away\": abs(e) "
               f"> the {STROKE * 1e3:g} mm stroke):", ""]
     lines += _table(["change", "what it removes", "outcome", "runs away"],
                     [[a, b, c, "yes" if x else "**no**"] for a, b, c, x in d.changes])

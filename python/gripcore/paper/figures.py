@@ -50,6 +50,12 @@ def _pairs(values: np.ndarray) -> str:
 def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, ylabel: str,
                  title: str, band: float | None = None, legend: str = "lower right") -> Any:
     plt = _pyplot()
+    finite = values[np.isfinite(values)]
+    lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
+    if desired is not None:
+        hi = max(hi, float(np.nanmax(desired)))
+    pad = max(0.08 * (hi - lo), 1e-6)
+    lo, hi = lo - pad, hi + pad
     fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.2), sharey=True)
     fig.subplots_adjust(left=0.06, right=0.99, bottom=0.16, top=0.9, wspace=0.06)
     for i, a in enumerate(axs):
@@ -60,13 +66,15 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
                 a.plot(res.t, desired[:, k], ":", color="k", lw=1.0,
                        label="desired" if j == 0 else None)
         if band is not None:
+            off = "" if band <= max(hi, -lo) else " (off scale)"
             for y in (-band, band):
-                a.axhline(y, color="0.5", lw=0.8, ls="-.", label="band" if y > 0 else None)
+                a.axhline(y, color="0.5", lw=0.8, ls="-.", label=f"band +-{band:.3g}{off}" if y > 0 else None)
         a.axhline(0.0, color="k", lw=0.5)
         a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
         a.grid(True, alpha=0.3)
         a.legend(loc=legend, fontsize="small")
     axs[0].set_ylabel(ylabel)
+    axs[0].set_ylim(lo, hi)
     fig.suptitle(title)
     fig.text(0.5, 0.08, "t [s]", ha="center")
     fig.text(0.5, 0.015, _pairs(values), ha="center", fontsize="small", style="italic")
@@ -108,7 +116,7 @@ def figure(res: Result, kind: str, title: str) -> Any:
     if kind == "paths":
         return _paths(res, title)
     if kind == "errors":
-        return _time_panels(res, (res.q - res.q_des) * 1e3, None, "q - q_d [mm]", title, band)
+        return _time_panels(res, (res.q - res.q_des) * 1e3, None, "q - q_d [mm]", title, band, legend="best")
     if kind == "forces":
         return _time_panels(res, res.force, res.force_des, "force lambda [N]", title, legend="upper center")
     if kind == "force_errors":

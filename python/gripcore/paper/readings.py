@@ -47,7 +47,7 @@ class Reading:
 
 READINGS = (
     Reading("reflected", "reflected", "M = J_G/gamma^2 + m = 70.7 kg (gripcore's default)", 1e-3, 1e-3),
-    Reading("as-printed", "as-printed", "M = J_G/(gamma^2 + m) = 6.1e-5 kg, as printed (E1)", 5e-6, 5e-7,
+    Reading("as-printed", "as-printed", "M = J_G/(gamma^2 + m) = 6.1e-5 kg, as printed (E1)", 6.25e-6, 5e-7,
             critic_t_end=diagnosis.SCREEN_T_END),
     Reading("unit", "unit", "M = 1 kg: the mass for which Kv = 2 sqrt(Kp) is critical damping", 1e-3, 1e-3),
 )

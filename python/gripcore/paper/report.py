@@ -237,9 +237,10 @@ def write_report(rep: Report, out: Path) -> str:
         parts += [f"- {where}: " + ", ".join(f"`{p.relative_to(out)}`" for p in paths)]
     parts += ["", "## Time", "",
               f"{rep.threads} worker threads on {os.cpu_count()} cores. Wall time per part, and the "
-              "CPU seconds of its runs (parts share one pool, so their runs overlap):", "",
+              "seconds of each part's runs (each run's wall time, summed: the parts share one pool, so "
+              "their runs overlap, and on a loaded machine a run's wall time exceeds its CPU time):", "",
               table(["part", "seconds"], [[k, f"{v:.1f}"] for k, v in rep.timings.items()]), "",
-              table(["runs of", "CPU seconds"], [[k, f"{v:.1f}"] for k, v in rep.cpu.items()]), ""]
+              table(["runs of", "run seconds"], [[k, f"{v:.1f}"] for k, v in rep.cpu.items()]), ""]
     return "\n".join(parts) + "\n"
 
 

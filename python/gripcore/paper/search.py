@@ -10,8 +10,9 @@ search and its budget, fixed in advance:
   full horizon (60 runs beside the readings' own), PD from the readings;
 - at the ``as-printed`` reading the critic needs 5e-7 s steps (about 200 CPU seconds for
   one full run), outside the budget: each subset is screened over the first
-  :data:`diagnosis.SERIES_T_END` s of Case 1 (15 runs), where the printed critic has
-  already run away, and a subset that survives the screen is named as such, not judged;
+  :data:`diagnosis.SEARCH_SCREEN_T_END` = 20 ms of Case 1 (16 runs), by when the printed
+  critic has run past the 50 mm stroke, and a subset that survives the screen is named as
+  such, not judged;
 - "beats PD" is :func:`beats_pd`: C1 reproduced (in the band and at most 1/2 of
   PD's error), and on C2 and C4 the critic reproduced and PD, judged alike, either not
   or with a score at least twice the critic's (:func:`compare`); "matches" when
@@ -114,12 +115,14 @@ def overrides(sub: Sequence[int]) -> dict[str, object]:
 def jobs(readings: Sequence, config: Callable[..., Config]) -> list[Job]:
     out = []
     by_name = {r.name: r for r in readings}
+    out.append(Job("search/as-printed/as printed/screen", "search",
+                   diagnosis.screen_config({}, t_end=diagnosis.SEARCH_SCREEN_T_END)))
     for sub in subsets()[1:]:
         for name in FULL_READINGS:
             for case in ("case1", "case2"):
                 out.append(Job(f"search/{name}/{label(sub)}/{case}", "search",
                                config(case, "critic", by_name[name], overrides(sub))))
-        out.append(Job(f"search/as-printed/{label(sub)}/screen", "search", diagnosis.screen_config(overrides(sub))))
+        out.append(Job(f"search/as-printed/{label(sub)}/screen", "search", diagnosis.screen_config(overrides(sub), t_end=diagnosis.SEARCH_SCREEN_T_END)))
     return out
 
 
@@ -160,7 +163,7 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
             rows.append(Row(sub, name, cl, beats, why))
     screen = []
     for sub in subsets():
-        key = f"search/as-printed/{label(sub)}/screen" if sub else diagnosis.series_name(diagnosis.SCREEN_DT)
+        key = f"search/as-printed/{label(sub)}/screen" if sub else "search/as-printed/as printed/screen"
         o = outcomes.get(key)
         if o is None:
             continue
@@ -193,7 +196,7 @@ def report_lines(s: Search) -> list[str]:
         v = r.verdicts
         lines.append(f"| {label(r.sub)} | {r.reading} | {v.get('C1')} | {v.get('C2')} | {v.get('C3')} | "
                      f"{v.get('C4')} | {v.get('C5')} | {'**' + r.beats + '**' if r.beats != 'no' else 'no'} | {r.why} |")
-    lines += ["", f"The as-printed reading, screened over the first {diagnosis.SERIES_T_END:g} s of Case 1 "
+    lines += ["", f"The as-printed reading, screened over the first {diagnosis.SEARCH_SCREEN_T_END:g} s of Case 1 "
               f"(dt = {diagnosis.SCREEN_DT:g} s):", "", "| changes | screen | runs away |", "|---|---|---|"]
     lines += [f"| {label(sub)} | {text} | {'yes' if away else 'no'} |" for sub, text, away in s.screen]
     survivors = [label(sub) for sub, _, away in s.screen if not away]
