@@ -159,18 +159,22 @@ fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Pre
     Ok(out)
 }
 
+/// One run validated and its log allocated.
+fn prepare(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<Prepared> {
+    let checked = check(py, cfg, "")?;
+    allocate(py, vec![checked], false)?
+        .pop()
+        .ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("no run prepared"))
+}
+
 /// Run one simulation. The GIL is released for the run; Ctrl-C is polled while it goes.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-    let checked = check(py, cfg, "")?;
-    let Some(Prepared {
+    let Prepared {
         params,
         warnings,
         log,
-    }) = allocate(py, vec![checked], false)?.pop()
-    else {
-        return Err(pyo3::exceptions::PyRuntimeError::new_err("no run prepared"));
-    };
+    } = prepare(py, cfg)?;
     let mut interrupt: Option<PyErr> = None;
     let run = py.detach(|| {
         run(&params, log, || match poll_signals() {
@@ -340,7 +344,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(available_memory, m)?)?;
     // No run polls Python once the interpreter starts to exit.
     let at_exit = wrap_pyfunction!(_at_exit, m)?;
-    m.py().import("atexit")?.call_method1("register", (at_exit,))?;
+    m.py()
+        .import("atexit")?
+        .call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add_class::<controller::PyController>()?;

@@ -309,7 +309,7 @@ pub fn simulate_plant<'py>(
         params,
         mut warnings,
         mut log,
-    } = crate::prepare(py, cfg, "")?;
+    } = crate::prepare(py, cfg)?;
     for method in ["reset", "step"] {
         if !plant.hasattr(method)? {
             return Err(pyo3::exceptions::PyTypeError::new_err(format!(

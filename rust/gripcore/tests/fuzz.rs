@@ -210,7 +210,11 @@ fn switches() -> impl Strategy<Value = Switches> {
                 ControllerKind::Critic,
             ]),
             select(vec![Mode::Continuous, Mode::Sampled]),
-            select(vec![MassFormula::Reflected, MassFormula::AsPrinted, MassFormula::Unit]),
+            select(vec![
+                MassFormula::Reflected,
+                MassFormula::AsPrinted,
+                MassFormula::Unit,
+            ]),
             select(vec![FrictionModel::Lugre, FrictionModel::None]),
             select(vec![FrictionSign::Standard, FrictionSign::AsPrinted]),
         ),

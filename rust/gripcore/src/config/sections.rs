@@ -5,7 +5,9 @@
 use super::geometry::default_contact_points;
 use super::schema::section;
 use super::schema::Rule::{AtLeast, Finite, NonNegative, Positive};
-use crate::control::critic::{default_design_matrix, Basis, DesignMatrix, SlopeOf, Squash, ZSource};
+use crate::control::critic::{
+    default_design_matrix, Basis, DesignMatrix, SlopeOf, Squash, ZSource,
+};
 use crate::control::{ControllerKind, ForceGate};
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;

@@ -487,7 +487,11 @@ mod tests {
         let (_, rate) = c.evaluate(&x, &m, &truth, &sp);
         let r = -0.05;
         let want = -logistic_slope(r) * c.inv_mass[0] * 20.0 * r - 2.0 * 0.3;
-        assert!((rate.rho[0] - want).abs() < 1e-15, "{} vs {want}", rate.rho[0]);
+        assert!(
+            (rate.rho[0] - want).abs() < 1e-15,
+            "{} vs {want}",
+            rate.rho[0]
+        );
         // With sigma'(hbar), hbar = v = 0: the slope is 1/4.
         cfg.controller.slope_of = SlopeOf::Hbar;
         let p = cfg.validate().unwrap();
@@ -512,7 +516,11 @@ mod tests {
         assert_eq!(cmd.nn, Vector6::repeat(-0.1));
         let s0 = 0.25 * c.inv_mass[0] * 0.5; // sigma'(0) M^-1 P R, R = P/2
         let want = 10.0 * s0 - 10.0 * 0.1;
-        assert!((rate.w0[0] - want).abs() < 1e-12, "{} vs {want}", rate.w0[0]);
+        assert!(
+            (rate.w0[0] - want).abs() < 1e-12,
+            "{} vs {want}",
+            rate.w0[0]
+        );
         cfg.controller.bias = 0.0;
         let p = cfg.validate().unwrap();
         let c = p.controller().critic();

@@ -201,7 +201,10 @@ pub fn control_period_limit(p: &Params) -> Option<(f64, ControlTerm)> {
     };
     let mut terms = [(0.0, ControlTerm::Damping); 5];
     if let Some(t) = terms.get_mut(0) {
-        *t = (2.0 / k.gains.kv.component_div(&mass).max(), ControlTerm::Damping);
+        *t = (
+            2.0 / k.gains.kv.component_div(&mass).max(),
+            ControlTerm::Damping,
+        );
     }
     match k.kind {
         ControllerKind::Critic => {
@@ -210,7 +213,10 @@ pub fn control_period_limit(p: &Params) -> Option<(f64, ControlTerm)> {
                 *t = (2.0 / (c.kappa * c.gamma), ControlTerm::Leakage);
             }
             if let Some(t) = terms.get_mut(2) {
-                *t = (1.0 / inv_damping(c.gamma * basis_scale(p)), ControlTerm::Adaptation);
+                *t = (
+                    1.0 / inv_damping(c.gamma * basis_scale(p)),
+                    ControlTerm::Adaptation,
+                );
             }
             if c.z_source == ZSource::Observer {
                 let rate = bristle_rate(&c.observer.nominal, &peak_speed(p));
