@@ -38,9 +38,10 @@ def simulate(cfg: ConfigLike, plant: Any = None) -> Result:
         cfg: a :class:`Config`, a nested dict, a path to a TOML file, or a preset's name.
         plant: ``None`` (gripcore's own plant, in the config's mode), or any object with
             ``reset(cfg) -> (q, v, force)`` and ``step(tau, dt) -> (q, v, force)``
-            (arrays of 6): gripcore's loop then runs against it at the control period
-            ``sim.period`` (reference, controller, metrics, divergence checks), reading
-            the sensors, updating the controller, then stepping, in that order. A plant
+            (arrays of 6): gripcore's loop then runs against it (reference, controller,
+            sensor noise, metrics, divergence checks), every ``1 / sim.control_rate`` s
+            (``sim.dt`` in continuous mode) reading the sensors, updating the controller,
+            then stepping, in that order. A plant
             that also has ``internals() -> (z, friction)`` feeds the exact model and a
             critic with ``z_source = 'true'``; without it ``z`` and ``f_true`` are NaN,
             ``exact`` is refused and such a critic takes ``z`` from its observer (with a
