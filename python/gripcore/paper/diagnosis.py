@@ -34,9 +34,9 @@ SERIES_T_END = 0.05
 """s: the dt-halving series and the one-change screens."""
 SCREEN_T_END = SERIES_T_END
 """s: the as-printed critic's runs in the readings table stop here (it has run away by then)."""
-SEARCH_SCREEN_T_END = 0.02
+SEARCH_SCREEN_T_END = 0.025
 """s: the search's screen of each subset of switches under the as-printed mass: the printed
-critic passes the 50 mm stroke after about 7 ms (the series), so 20 ms tell a runaway."""
+critic passes 0.1 m, twice the stroke, after 12 ms (the readings table), so 25 ms tell a runaway."""
 SCREEN_LOG = 1e-4
 """s: the screens' log interval."""
 SERIES_DT = (1e-6, 5e-7, 2.5e-7)

@@ -10,7 +10,7 @@ search and its budget, fixed in advance:
   full horizon (60 runs beside the readings' own), PD from the readings;
 - at the ``as-printed`` reading the critic needs 5e-7 s steps (about 200 CPU seconds for
   one full run), outside the budget: each subset is screened over the first
-  :data:`diagnosis.SEARCH_SCREEN_T_END` = 20 ms of Case 1 (16 runs), by when the printed
+  :data:`diagnosis.SEARCH_SCREEN_T_END` = 25 ms of Case 1 (16 runs), by when the printed
   critic has run past the 50 mm stroke, and a subset that survives the screen is named as
   such, not judged;
 - "beats PD" is :func:`beats_pd`: C1 reproduced (in the band and at most 1/2 of
