@@ -278,3 +278,39 @@ def test_exiting_with_runs_in_flight_is_clean(attempt):
     assert out.returncode == 0, out.stderr
     assert "exiting" in out.stdout
     assert "panicked" not in out.stderr and "not initialized" not in out.stderr, out.stderr
+
+
+JOIN_CHILD = textwrap.dedent(
+    """
+    import threading, warnings
+    warnings.simplefilter("ignore")
+    import gripcore
+    cfg = gripcore.Config().replace_many(
+        {"controller.kind": "pd", "sim.t_end": 1e4, "sim.log_every": 100000})
+    t = threading.Thread(target=lambda: gripcore.simulate_many([cfg, cfg]))
+    t.start()
+    print("joining", flush=True)
+    t.join()
+    """
+)
+
+
+def test_ctrl_c_while_the_main_thread_joins_a_run_exits_without_a_panic():
+    import signal
+    import time
+
+    p = subprocess.Popen([sys.executable, "-c", JOIN_CHILD], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "joining"
+        time.sleep(0.3)
+        p.send_signal(signal.SIGINT)  # KeyboardInterrupt in join(); Python waits for the thread
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)  # stops that wait: the interpreter finalizes
+        _, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.communicate()
+    assert "KeyboardInterrupt" in err
+    assert "panicked" not in err and "not initialized" not in err, err

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import warnings
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any, Mapping, TextIO
 
 from .. import _core, plot
 from .._atomic import atomic_path, check_writable
@@ -57,7 +57,7 @@ def check_plot_name(path: str) -> str:
     return ext
 
 
-def describe_grid(cfg: Any, steps: dict[str, Any]) -> str:
+def describe_grid(cfg: Any, steps: Mapping[str, Any]) -> str:
     """What ran: the mode, the step (or the control period and its substeps) and the
     time grid, with the shorter last step when ``t_end`` is not a whole number of them."""
     sim = cfg.sim

@@ -334,7 +334,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(available_memory, m)?)?;
     // No run polls Python once the interpreter starts to exit.
     let at_exit = wrap_pyfunction!(_at_exit, m)?;
-    m.py().import("atexit")?.call_method1("register", (at_exit,))?;
+    m.py()
+        .import("atexit")?
+        .call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -2,7 +2,12 @@
 //! returned value is finite or the run is a divergence, and the warnings see the sampled
 //! loop (forward Euler of the controller's state at the control rate) and the LuGre
 //! bristle rate.
-#![allow(clippy::unwrap_used, clippy::panic, clippy::indexing_slicing, missing_docs)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::panic,
+    clippy::indexing_slicing,
+    missing_docs
+)]
 
 use gripcore::control::ControllerKind;
 use gripcore::sim::log::Log;
@@ -82,7 +87,8 @@ fn a_stiff_lugre_bristle_is_in_the_step_check() {
     c.friction.sigma0 = Vector6::repeat(1e6);
     let loud: Vec<Warning> = warnings(&c.validate().unwrap()).collect();
     assert!(
-        loud.iter().any(|w| matches!(w, Warning::StepTooLarge { .. })),
+        loud.iter()
+            .any(|w| matches!(w, Warning::StepTooLarge { .. })),
         "{loud:?}"
     );
 }

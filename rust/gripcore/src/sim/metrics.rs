@@ -158,11 +158,7 @@ impl MetricsAccumulator {
     /// is NaN rather than the perfect zeros of a run that has not started.
     pub fn diverged(&self) -> Metrics {
         if self.count <= 1 {
-            return MetricsAccumulator {
-                count: 0,
-                ..*self
-            }
-            .metrics();
+            return MetricsAccumulator { count: 0, ..*self }.metrics();
         }
         let mut m = self.metrics();
         m.settling_time = f64::INFINITY;

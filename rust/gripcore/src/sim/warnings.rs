@@ -199,36 +199,27 @@ pub fn control_period_limit(p: &Params) -> Option<(f64, ControlTerm)> {
             libm::sqrt(gain / mass.min())
         }
     };
-    let mut terms = [(0.0, ControlTerm::Damping); 5];
-    if let Some(t) = terms.get_mut(0) {
-        *t = (2.0 / k.gains.kv.component_div(&mass).max(), ControlTerm::Damping);
-    }
-    match k.kind {
-        ControllerKind::Critic => {
-            let c = &k.critic;
-            if let Some(t) = terms.get_mut(1) {
-                *t = (2.0 / (c.kappa * c.gamma), ControlTerm::Leakage);
-            }
-            if let Some(t) = terms.get_mut(2) {
-                *t = (1.0 / inv_damping(c.gamma * basis_scale(p)), ControlTerm::Adaptation);
-            }
-            if c.z_source == ZSource::Observer {
-                let rate = bristle_rate(&c.observer.nominal, &peak_speed(p));
-                if let Some(t) = terms.get_mut(3) {
-                    *t = (2.0 / rate, ControlTerm::Observer);
-                }
-            }
-        }
-        ControllerKind::Pid => {
-            if let Some(t) = terms.get_mut(4) {
-                *t = (1.0 / inv_damping(k.ki.max()), ControlTerm::Integral);
-            }
-        }
-        ControllerKind::Pd | ControllerKind::Exact => {}
-    }
+    let critic = (k.kind == ControllerKind::Critic).then_some(&k.critic);
+    let damping = Some((
+        2.0 / k.gains.kv.component_div(&mass).max(),
+        ControlTerm::Damping,
+    ));
+    let leakage = critic.map(|c| (2.0 / (c.kappa * c.gamma), ControlTerm::Leakage));
+    let adaptation = critic.map(|c| {
+        let rate = inv_damping(c.gamma * basis_scale(p));
+        (1.0 / rate, ControlTerm::Adaptation)
+    });
+    let observer = critic.filter(|c| c.z_source == ZSource::Observer).map(|c| {
+        let rate = bristle_rate(&c.observer.nominal, &peak_speed(p));
+        (2.0 / rate, ControlTerm::Observer)
+    });
+    let integral = (k.kind == ControllerKind::Pid)
+        .then(|| (1.0 / inv_damping(k.ki.max()), ControlTerm::Integral));
+    let terms = [damping, leakage, adaptation, observer, integral];
     let period = p.sim().period;
     terms
         .into_iter()
+        .flatten()
         .filter(|(limit, _)| !limit.is_nan() && *limit > 0.0 && period > *limit)
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
