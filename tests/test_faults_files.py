@@ -16,6 +16,8 @@ import gripcore
 from gripcore.cli import main
 from conftest import assert_results_identical, run_quiet
 
+pytestmark = pytest.mark.filterwarnings("ignore::gripcore.GripcoreWarning")
+
 SMALL = {"controller.kind": "pd", "sim.t_end": 0.02}
 
 

@@ -62,15 +62,14 @@ def describe_grid(cfg: Any, steps: Mapping[str, Any]) -> str:
     time grid, with the shorter last step when ``t_end`` is not a whole number of them."""
     sim = cfg.sim
     n = int(steps["steps"])
+    short = steps["last_step"] != steps["period"]
+    last = f", the last one {steps['last_step']:.6g} s" if short else ""
     if sim.mode == "sampled":
-        grid = (
-            f"sampled at {sim.control_rate:g} Hz ({n} periods of {steps['period']:g} s, "
-            f"{sim.substeps} RK4 substep{'s' if sim.substeps != 1 else ''} each)"
-        )
+        subs = f"{sim.substeps} RK4 substep{'s' if sim.substeps != 1 else ''} each"
+        grid = (f"sampled at {sim.control_rate:g} Hz "
+                f"({n} periods of {steps['period']:g} s{last}, {subs})")
     else:
-        grid = f"continuous, dt {steps['period']:g} s ({n} steps)"
-    if steps["last_step"] != steps["period"]:
-        grid += f", the last one {steps['last_step']:.6g} s"
+        grid = f"continuous, dt {steps['period']:g} s" + (f" ({n} steps{last})" if short else "")
     return f"{grid}, t_end {steps['end']:g} s"
 
 
