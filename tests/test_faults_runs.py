@@ -314,3 +314,25 @@ def test_ctrl_c_while_the_main_thread_joins_a_run_exits_without_a_panic():
             p.communicate()
     assert "KeyboardInterrupt" in err
     assert "panicked" not in err and "not initialized" not in err, err
+
+
+ATEXIT_CHILD = textwrap.dedent(
+    """
+    import atexit, warnings
+    def last():  # runs after gripcore's own exit hook (registered later, run earlier)
+        import gripcore
+        cfg = {"controller": {"kind": "pd"}, "sim": {"t_end": 40.0, "log_every": 1000}}
+        gripcore.simulate(cfg)
+        gripcore.simulate_many([cfg, cfg])
+        print("ran at exit", flush=True)
+    atexit.register(last)
+    warnings.simplefilter("ignore")
+    import gripcore
+    """
+)
+
+
+def test_a_run_in_an_atexit_hook_still_runs():
+    out = subprocess.run([sys.executable, "-c", ATEXIT_CHILD], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0 and "ran at exit" in out.stdout, out.stderr

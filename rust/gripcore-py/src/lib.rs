@@ -10,6 +10,7 @@ mod schema;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::OnceLock;
 use std::time::Duration;
 
 use gripcore::sim::log::Log;
@@ -34,15 +35,20 @@ fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
 }
 
 /// Set by an `atexit` hook when the interpreter starts to shut down: from then on no run
-/// touches Python again (a poll after finalization would panic in PyO3).
+/// in another thread touches Python again (a poll after finalization would panic in
+/// PyO3, and attaching while the interpreter finalizes may end the thread inside Rust).
 static EXITING: AtomicBool = AtomicBool::new(false);
 
+/// The thread that runs the interpreter's shutdown (and so the `atexit` hooks): a run it
+/// starts from an `atexit` hook may still poll, the interpreter being alive around it.
+static EXIT_THREAD: OnceLock<std::thread::ThreadId> = OnceLock::new();
+
 /// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
-/// `Some(err)` to stop with that error. Once the interpreter is shutting down it never
-/// attaches again: the calling thread parks for good (the process is exiting; returning
-/// would make the run re-attach to a finalized interpreter).
+/// `Some(err)` to stop with that error. Once the interpreter is shutting down, a run in
+/// any other thread never attaches again: its thread parks for good (the process is
+/// exiting; returning would make the run re-attach to a finalized interpreter).
 fn poll_signals() -> Option<PyErr> {
-    if EXITING.load(Ordering::Acquire) {
+    if EXITING.load(Ordering::Acquire) && EXIT_THREAD.get() != Some(&std::thread::current().id()) {
         park_forever();
     }
     match Python::try_attach(|py| py.check_signals()) {
@@ -62,6 +68,8 @@ fn park_forever() -> ! {
 /// Marks the interpreter as exiting (registered with `atexit` when the module loads).
 #[pyfunction]
 fn _at_exit() {
+    // Set once: the first shutdown is the only one (a second value is ignored).
+    let _ = EXIT_THREAD.set(std::thread::current().id());
     EXITING.store(true, Ordering::Release);
 }
 
