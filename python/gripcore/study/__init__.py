@@ -38,10 +38,19 @@ Needs pandas (``pip install 'gripcore[sweep]'``); Dask needs
 ``pip install 'gripcore[dask]'``.
 
 Every grid point is built, and so validated, before the first run: an invalid point raises
-a :class:`~gripcore.errors.ConfigError` naming the point and its values.
+a :class:`~gripcore.errors.ConfigError` naming the point and its values, and so does a
+point whose logs would not fit in the memory available.
+
+Nothing finished is lost: ``out=`` streams the rows to a CSV or Parquet file as their
+batches finish (checked before the first run; :mod:`~gripcore.study.output`); on Ctrl-C
+or an error the exception carries the rows done as a :class:`SweepResult` in
+``.sweep_result``, and ``resume=True`` with the same ``seed`` runs only the rows the file
+does not hold. No warning filter is touched: each run's warnings are kept with its row
+and raised once, per distinct message, when the sweep ends.
 
 The parts: :mod:`~gripcore.study.grid` (points and seeds), :mod:`~gripcore.study.executors`
 (where the runs go), :mod:`~gripcore.study.frames` (the DataFrames),
+:mod:`~gripcore.study.output` (rows streamed to a file),
 :mod:`~gripcore.study.result` (:class:`SweepResult`), :mod:`~gripcore.study.runner`
 (:func:`sweep`).
 """
