@@ -288,3 +288,25 @@ def test_the_header_says_what_ran(capsys):
     head = capsys.readouterr().out.splitlines()[0]
     assert "sampled at 1000 Hz" in head and "dt" not in head
     assert "the last one 0.0005 s" in head and "t_end 0.0105 s" in head
+
+
+def test_ctrl_c_in_a_cli_sweep_keeps_the_finished_rows(tmp_path, monkeypatch, capsys):
+    pd = pytest.importorskip("pandas")
+    from gripcore.study import executors
+
+    real, calls = executors.run_configs, []
+
+    def interrupted(*a, **k):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(executors, "run_configs", interrupted)
+    out = tmp_path / "rows.csv"
+    code = main(["sweep", "paper_case2", "--controller", "pd", "--set", "sim.t_end=0.01",
+                 "--grid", "controller.Kv=10,20,30,40,50,60,70,80,90", "--threads", "1",
+                 "--out", str(out), "--no-progress"])  # batches of 4: the second is stopped
+    err = capsys.readouterr().err
+    assert code == 130 and "4 finished rows kept" in err
+    assert pd.read_csv(out)["controller.Kv"].tolist() == [10.0, 20.0, 30.0, 40.0]
