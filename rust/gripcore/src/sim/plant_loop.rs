@@ -17,10 +17,9 @@
 use super::closed_loop::Step;
 use super::disturbance::Environment;
 use super::log::{Record, Sink};
-use super::metrics::{MetricsAccumulator, Observation};
 use super::params::{Params, SimParams};
 use super::reference::Reference;
-use super::run::{Outcome, POLL_EVERY};
+use super::run::{drive, Outcome, Stepper};
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
@@ -205,53 +204,30 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
             None => Step::Advanced(record),
         }
     }
+}
 
-    /// Run to the end (or until `keep_going`, polled about every [`POLL_EVERY`] plant RK4
-    /// steps' worth of periods, returns false, or the run diverges), logging `t = 0` and
-    /// every `log_every`-th period; as [`ClosedLoop::run`](super::ClosedLoop::run).
-    pub fn run<S: Sink>(&mut self, sink: &mut S, mut keep_going: impl FnMut() -> bool) -> Outcome {
-        let mut acc = MetricsAccumulator::new(self.settling_band);
-        let log_every = u64::from(self.sim.log_every);
-        let poll_every = (POLL_EVERY / u64::from(self.sim.substeps)).max(1);
-        let (mut interrupted, mut divergence) = (false, None);
-        loop {
-            let k = self.taken;
-            let (sample, more) = match self.step() {
-                Step::Advanced(r) => (Some(r), true),
-                Step::Finished(r) => (Some(r), false),
-                Step::Diverged(r, d) => {
-                    divergence = Some(d);
-                    (r, false)
-                }
-            };
-            if let Some(r) = &sample {
-                let e = r.q - r.q_des;
-                acc.observe(&Observation {
-                    t: r.t,
-                    e: &e,
-                    lambda: &r.force,
-                    lambda_d: &r.force_des,
-                    penetration: &self.contact.penetration(&r.q),
-                    nn_error: &(r.f_true - r.command.f_hat),
-                });
-                if k % log_every == 0 {
-                    sink.record(r);
-                }
-            }
-            if !more {
-                break;
-            }
-            if self.taken % poll_every == 0 && !keep_going() {
-                interrupted = true;
-                break;
-            }
-        }
-        Outcome {
-            metrics: acc.metrics(),
-            divergence,
-            interrupted,
-            steps: self.taken,
-        }
+impl<C: Controller, P: Plant> Stepper for PlantLoop<C, P> {
+    fn step(&mut self) -> Step {
+        PlantLoop::step(self)
+    }
+    fn taken(&self) -> u64 {
+        self.taken
+    }
+    fn sim(&self) -> &SimParams {
+        &self.sim
+    }
+    fn contact(&self) -> &Contact {
+        &self.contact
+    }
+    fn settling_band(&self) -> f64 {
+        self.settling_band
+    }
+}
+
+impl<C: Controller, P: Plant> PlantLoop<C, P> {
+    /// Run to the end: [`drive`] over this loop, as [`ClosedLoop::run`](super::ClosedLoop::run).
+    pub fn run<S: Sink>(&mut self, sink: &mut S, keep_going: impl FnMut() -> bool) -> Outcome {
+        drive(self, sink, keep_going)
     }
 }
 
@@ -308,6 +284,30 @@ mod tests {
                 assert_eq!(n, p.sim().steps + 1);
             }
         }
+    }
+
+    /// Both loops run through one `drive`: the same log (the last sample too, off the
+    /// `log_every` grid) and the same outcome.
+    #[cfg(feature = "std")]
+    #[test]
+    fn run_logs_and_measures_as_the_closed_loop() {
+        let mut cfg = Config::default();
+        cfg.sim.mode = Mode::Sampled;
+        cfg.sim.t_end = 1.0;
+        cfg.sim.log_every = 7;
+        let p = cfg.validate().unwrap();
+        let plant = Simulated::at_rest(*p.plant(), p.reference().start, p.sim().substeps);
+        let (mut la, mut lb) = (
+            crate::sim::log::Log::with_capacity(p.sim().log_len()),
+            crate::sim::log::Log::with_capacity(p.sim().log_len()),
+        );
+        let a = ClosedLoop::new(&p, p.controller().pd()).run(&mut la, || true);
+        let b = PlantLoop::new(&p, p.controller().pd(), plant).run(&mut lb, || true);
+        assert_eq!(a, b);
+        assert_eq!(la.t, lb.t);
+        assert_eq!(la.q, lb.q);
+        assert_eq!(la.t.last().copied(), Some(1.0));
+        assert_eq!(la.len(), p.sim().log_len());
     }
 
     /// A plant that goes bad is reported, not propagated.

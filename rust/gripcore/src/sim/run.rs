@@ -1,13 +1,15 @@
-//! A whole run: a loop over [`ClosedLoop::step`] that feeds the sink and the metrics and
-//! polls the caller, and [`run`], which builds the configured controller for it.
+//! A whole run: [`drive`], a loop over a [`Stepper`] (the closed loop, or the sampled loop
+//! over any plant) that feeds the sink and the metrics and polls the caller, and
+//! [`run()`], which builds the configured controller for it.
 
 use super::closed_loop::{ClosedLoop, Step};
 use super::log::Sink;
 use super::metrics::{Metrics, MetricsAccumulator, Observation};
-use super::params::Params;
+use super::params::{Params, SimParams};
 use crate::control::law::WithController;
 use crate::control::Controller;
 use crate::error::Divergence;
+use crate::plant::Contact;
 
 /// Plant RK4 steps between two calls of the run's `keep_going` poll.
 pub const POLL_EVERY: u64 = 1 << 14;
@@ -25,60 +27,102 @@ pub struct Outcome {
     pub steps: u64,
 }
 
+/// A loop that advances one step at a time: [`ClosedLoop`] and
+/// [`PlantLoop`](super::plant_loop::PlantLoop). [`drive`] runs either to its end.
+pub trait Stepper {
+    /// Advance one step (or control period).
+    fn step(&mut self) -> Step;
+    /// Steps (or control periods) taken.
+    fn taken(&self) -> u64;
+    /// The run's timing.
+    fn sim(&self) -> &SimParams;
+    /// The contact, for the penetration metric.
+    fn contact(&self) -> &Contact;
+    /// The band of the settling-time metric, m.
+    fn settling_band(&self) -> f64;
+}
+
+/// Run `stepper` to the end (or until `keep_going` returns false, polled about every
+/// [`POLL_EVERY`] plant steps, or until the state, the command or `f(h)` stops being
+/// finite), logging `t = 0`, every `log_every`-th step and the last sample (the end, or the
+/// last finite instant before a divergence).
+pub fn drive<L: Stepper, S: Sink>(
+    stepper: &mut L,
+    sink: &mut S,
+    mut keep_going: impl FnMut() -> bool,
+) -> Outcome {
+    let mut acc = MetricsAccumulator::new(stepper.settling_band());
+    let log_every = u64::from(stepper.sim().log_every);
+    // Poll after about POLL_EVERY plant RK4 steps, whatever the substeps.
+    let poll_every = (POLL_EVERY / u64::from(stepper.sim().substeps)).max(1);
+    let (mut interrupted, mut divergence) = (false, None);
+    loop {
+        let k = stepper.taken();
+        let (sample, more) = match stepper.step() {
+            Step::Advanced(r) => (Some(r), true),
+            Step::Finished(r) => (Some(r), false),
+            Step::Diverged(r, d) => {
+                divergence = Some(d);
+                (r, false)
+            }
+        };
+        if let Some(r) = &sample {
+            let e = r.q - r.q_des;
+            acc.observe(&Observation {
+                t: r.t,
+                e: &e,
+                lambda: &r.force,
+                lambda_d: &r.force_des,
+                penetration: &stepper.contact().penetration(&r.q),
+                nn_error: &(r.f_true - r.command.f_hat),
+            });
+            // The last sample is always logged, whether or not it falls on the grid.
+            if k % log_every == 0 || !more {
+                sink.record(r);
+            }
+        }
+        if !more {
+            break;
+        }
+        if stepper.taken() % poll_every == 0 && !keep_going() {
+            interrupted = true;
+            break;
+        }
+    }
+    Outcome {
+        metrics: if divergence.is_some() {
+            acc.diverged()
+        } else {
+            acc.metrics()
+        },
+        divergence,
+        interrupted,
+        steps: stepper.taken(),
+    }
+}
+
+impl<C: Controller> Stepper for ClosedLoop<C> {
+    fn step(&mut self) -> Step {
+        ClosedLoop::step(self)
+    }
+    fn taken(&self) -> u64 {
+        self.taken
+    }
+    fn sim(&self) -> &SimParams {
+        &self.sim
+    }
+    fn contact(&self) -> &Contact {
+        &self.plant.contact
+    }
+    fn settling_band(&self) -> f64 {
+        self.settling_band
+    }
+}
+
 impl<C: Controller> ClosedLoop<C> {
-    /// Run to the end (or until `keep_going` returns false, polled about every
-    /// [`POLL_EVERY`] plant steps, or until the state, the command or `f(h)` stops being
-    /// finite), logging `t = 0`, every `log_every`-th step and the last sample (the end,
-    /// or the last finite instant before a divergence).
-    pub fn run<S: Sink>(&mut self, sink: &mut S, mut keep_going: impl FnMut() -> bool) -> Outcome {
-        let mut acc = MetricsAccumulator::new(self.settling_band);
-        let log_every = u64::from(self.sim.log_every);
-        // Poll after about POLL_EVERY plant RK4 steps, whatever the substeps.
-        let poll_every = (POLL_EVERY / u64::from(self.sim.substeps)).max(1);
-        let (mut interrupted, mut divergence) = (false, None);
-        loop {
-            let k = self.taken;
-            let (sample, more) = match self.step() {
-                Step::Advanced(r) => (Some(r), true),
-                Step::Finished(r) => (Some(r), false),
-                Step::Diverged(r, d) => {
-                    divergence = Some(d);
-                    (r, false)
-                }
-            };
-            if let Some(r) = &sample {
-                let e = r.q - r.q_des;
-                acc.observe(&Observation {
-                    t: r.t,
-                    e: &e,
-                    lambda: &r.force,
-                    lambda_d: &r.force_des,
-                    penetration: &self.plant.contact.penetration(&r.q),
-                    nn_error: &(r.f_true - r.command.f_hat),
-                });
-                // The last sample is always logged, whether or not it falls on the grid.
-                if k % log_every == 0 || !more {
-                    sink.record(r);
-                }
-            }
-            if !more {
-                break;
-            }
-            if self.taken % poll_every == 0 && !keep_going() {
-                interrupted = true;
-                break;
-            }
-        }
-        Outcome {
-            metrics: if divergence.is_some() {
-                acc.diverged()
-            } else {
-                acc.metrics()
-            },
-            divergence,
-            interrupted,
-            steps: self.taken,
-        }
+    /// Run to the end: [`drive`] over this loop.
+    pub fn run<S: Sink>(&mut self, sink: &mut S, keep_going: impl FnMut() -> bool) -> Outcome {
+        drive(self, sink, keep_going)
     }
 }
 
