@@ -5,9 +5,9 @@
 //!
 //! Every period it reads the sensors, updates the controller, then steps the plant holding
 //! the torque for the period: read, update, step, in that order (an extra tick of sensor
-//! delay would destabilise the force loop in contact). With [`Simulated`]
-//! (crate::plant::Simulated) as the plant and no disturbance it is the `sampled` mode of
-//! [`ClosedLoop`](super::ClosedLoop) to the last bit.
+//! delay would destabilise the force loop in contact). With
+//! [`Simulated`](crate::plant::Simulated) as the plant and no disturbance it is the
+//! `sampled` mode of [`ClosedLoop`](super::ClosedLoop) to the last bit.
 //!
 //! What a plant cannot give: its [`Plant::internals`] (the bristle state `z` and the
 //! friction) are logged as NaN when it says nothing, and so are `f(h)` and the NN error.
