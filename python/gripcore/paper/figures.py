@@ -14,6 +14,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from .._axes import AXES, N_FINGERS
+from .._atomic import atomic_path
 from ..plot import _pyplot
 from ..result import Result
 
@@ -140,7 +141,8 @@ def write(results: dict[tuple[str, str], Result], out: Path, suffix: str = "",
         note = f" (run stopped at {res.t[-1]:.3g} s: it ran away)" if stopped else ""
         fig = figure(res, kind, title + suffix + note)
         path = out / f"{name}.png"
-        fig.savefig(path, dpi=90)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=90, format="png")
         plt.close(fig)
         paths.append(path)
     return paths

@@ -10,6 +10,7 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+from .._atomic import atomic_file
 from ..config import Config
 from ..result import Result
 from . import claims as _claims
@@ -291,6 +292,7 @@ def update_readme(path: Path, section: str) -> None:
     pattern = re.compile(r"^## What reproduces\n.*?(?=^## )", re.S | re.M)
     if not pattern.search(text):
         raise SystemExit(f"{path}: no '## What reproduces' section")
-    path.write_text(pattern.sub(lambda _: section + "\n", text, count=1))
+    with atomic_file(path, "w") as f:
+        f.write(pattern.sub(lambda _: section + "\n", text, count=1))
 
 

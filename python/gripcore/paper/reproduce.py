@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
+from .._atomic import atomic_file
 from . import claims as _claims
 from . import diagnosis, figures, search
 from .jobs import run_jobs
@@ -90,10 +91,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                "judging and diagnosis": t_analysis - t_runs,
                "figures of the closest reading": t_figs - t_analysis}
     rep = Report(args.quick, verdicts, outcomes, readings, best, diag, found, timings, cpu, figs, threads)
-    text = write_report(rep, out)
     timings["total"] = time.perf_counter() - t0
     text = write_report(rep, out)
-    (out / "report.md").write_text(text)
+    with atomic_file(out / "report.md", "w") as f:
+        f.write(text)
     if args.readme:
         update_readme(Path(args.readme), readme_section(rep))
     for r in readings:
