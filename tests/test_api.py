@@ -343,7 +343,8 @@ def test_plot_extras(res_small, tmp_path):
     fig, ax = plt.subplots()
     assert res_small.plot("errors", ax=ax) is fig
     np.testing.assert_array_equal(ax.lines[0].get_xdata(), res_small.t)
-    np.testing.assert_array_equal(ax.lines[0].get_ydata(), res_small.q[:, 0] - res_small.q_des[:, 0])
+    # errors are drawn in mm
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), (res_small.q[:, 0] - res_small.q_des[:, 0]) * 1e3)
     fig2, axs = plt.subplots(1, 2)
     with pytest.raises(ValueError, match="3"):
         res_small.plot("forces", ax=axs)

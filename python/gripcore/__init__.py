@@ -9,6 +9,8 @@ adaptive-critic hybrid position/force controller of Jagannathan & Galan and its 
     gripcore.simulate(cfg, plant=my_plant)                      # gripcore's loop, your plant
     sw = gripcore.sweep(cfg, grid={"controller.Kv": [10, 20, 40]}, runs=10, seed=1)
     sw.metrics                                                  # pandas DataFrame, one row a run
+    res.axis("x1")["q"]; gripcore.AXES                          # one axis's columns, by name
+    res.to_pandas(units="attrs"); res.to_xarray()               # labelled data, units kept
 
 The simulation runs in the Rust core ``gripcore._core``, which also owns the configuration's
 schema (every field, default, unit, rule and word) and validates every config. This package
@@ -26,6 +28,7 @@ import sys
 from typing import Any
 
 from . import plot
+from ._axes import AXES
 from ._core import Command, Controller, ControllerBatch, Friction, Plant
 from ._version import __version__
 from .config import Config
@@ -46,6 +49,7 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
+    "AXES",
     "Command",
     "Config",
     "ConfigError",

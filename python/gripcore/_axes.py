@@ -19,3 +19,12 @@ N_FINGERS: int = 3
 def axis_name(index: int) -> str:
     """Name of axis ``index`` (0-based), or ``"?"`` when it is out of range."""
     return AXES[index] if 0 <= index < N_AXES else "?"
+
+
+def axis_index(name: str) -> int:
+    """Index (0-based) of the axis called ``name`` (``"x1"`` ... ``"y3"``); a
+    ``ValueError`` naming the axes for any other name."""
+    try:
+        return AXES.index(name)
+    except ValueError:
+        raise ValueError(f"unknown axis {name!r}: the axes are {', '.join(AXES)}") from None

@@ -1,10 +1,15 @@
 """Plots of :class:`~gripcore.result.Result` objects (needs matplotlib:
 ``pip install 'gripcore[plot]'``).
 
-matplotlib is imported when a plot is first made, with the non-interactive Agg backend
-unless a backend has already been chosen (``MPLBACKEND``, ``matplotlibrc``,
-``matplotlib.use``, or an imported ``pyplot``). Nothing here calls ``plt.show()``: every
-function returns its :class:`~matplotlib.figure.Figure`, to save or show as you like.
+matplotlib is imported when a plot is first made; the backend is left to matplotlib.
+When ``matplotlib.pyplot`` has been imported (a script with ``import matplotlib.pyplot as
+plt``, a notebook's ``%matplotlib``), figures are made with pyplot, so ``plt.show()``
+shows them; otherwise they are plain :class:`matplotlib.figure.Figure` objects, which need
+no display and no backend (``fig.savefig(...)`` works headless; Jupyter shows them
+inline). Nothing here calls ``plt.show()``: every function returns its Figure.
+
+Units: positions and tracking errors are drawn in mm, forces and control terms in N; each
+y-label names the quantity and its unit (``torque tau [N]``), each legend the quantity.
 
 ``ax``: every function draws into new axes by default, or into the axes you pass: one
 Axes for single-panel plots, a sequence of the documented number of Axes otherwise.
@@ -37,13 +42,47 @@ __all__ = [
     "plot_learning",
     "plot_paths",
     "plot_torques",
+    "TORQUE_PANELS",
 ]
 
-_PART_LABELS = {"pd": "PD  -Kv r", "nn": "NN  -f_hat", "robust": "robust  v", "force": "force loop"}
+_PART_LABELS = {
+    "pd": "PD term tau_pd = -Kv r",
+    "nn": "NN term tau_nn = -f_hat",
+    "robust": "robust term tau_robust = v",
+    "force": "force-loop term tau_force",
+}
+"""Each term of ``tau`` (:attr:`Result.tau_parts <gripcore.result.Result.tau_parts>`) by
+name: the title of its panel in :func:`plot_torques`."""
+
+MM = 1e3
+"""Metres to millimetres: positions and tracking errors are drawn in mm."""
+
+
+def _matplotlib() -> Any:
+    try:
+        import matplotlib
+    except ImportError as e:
+        raise ImportError("gripcore's plots need matplotlib: pip install 'gripcore[plot]'") from e
+    return matplotlib
+
+
+def _figure(size: tuple[float, float]) -> Figure:
+    """A new figure: made by pyplot when pyplot is imported (so ``plt.show()`` shows it),
+    else a plain :class:`~matplotlib.figure.Figure` (no backend, no display needed)."""
+    _matplotlib()
+    if "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+
+        return plt.figure(figsize=size, layout="constrained")
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
 
 
 def _pyplot() -> Any:
-    """``matplotlib.pyplot``, selecting Agg first if no backend has been chosen."""
+    """``matplotlib.pyplot``, selecting Agg first if no backend has been chosen: for the
+    command line and the paper's figures, which only write files. The plot functions of
+    this module do not use it (they leave the backend to matplotlib: :func:`_figure`)."""
     try:
         import matplotlib
     except ImportError as e:
@@ -63,8 +102,8 @@ def _panels(
 ) -> tuple[Figure, list[Axes]]:
     """New ``nrows x ncols`` axes (row-major, first ``n``), or the ``n`` Axes given."""
     if ax is None:
-        plt = _pyplot()
-        fig, axs = plt.subplots(nrows, ncols, figsize=size, squeeze=False, layout="constrained")
+        fig = _figure(size)
+        axs = fig.subplots(nrows, ncols, squeeze=False)
         return fig, list(axs.flat)[:n]
     axs = [ax] if hasattr(ax, "plot") else list(np.asarray(ax, dtype=object).ravel())
     if len(axs) != n:
@@ -77,10 +116,8 @@ def _axis_panels(ax: Any, what: str) -> tuple[Figure, list[Axes]]:
     """Six panels in axis order x1, y1, ..., laid out with one column per finger
     (x on top, y below)."""
     if ax is None:
-        plt = _pyplot()
-        fig, grid = plt.subplots(
-            2, N_FINGERS, figsize=(12, 6), sharex=True, squeeze=False, layout="constrained"
-        )
+        fig = _figure((12, 6))
+        grid = fig.subplots(2, N_FINGERS, sharex=True, squeeze=False)
         return fig, [grid[j][i] for i in range(N_FINGERS) for j in range(2)]
     return _panels(ax, len(AXES), 2, N_FINGERS, (12, 6), what)
 
@@ -137,23 +174,24 @@ def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
     if frame != "finger":
         raise ValueError(f"frame must be 'finger' or 'world', got {frame!r}")
     fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "plot_paths")
-    points = _expanded(res, "contact", "points")
-    start = _expanded(res, "reference", "start")
+    points = _expanded(res, "contact", "points") * MM
+    start = _expanded(res, "reference", "start") * MM
+    q, q_des = res.q * MM, res.q_des * MM
     for i, a in enumerate(axs):
         ix, iy = 2 * i, 2 * i + 1
         xs, ys = points[ix], points[iy]
-        xlim = _nanrange(res.q[:, ix], res.q_des[:, ix], [start[ix], xs])
-        ylim = _nanrange(res.q[:, iy], res.q_des[:, iy], [start[iy], ys])
+        xlim = _nanrange(q[:, ix], q_des[:, ix], [start[ix], xs])
+        ylim = _nanrange(q[:, iy], q_des[:, iy], [start[iy], ys])
         _shade_object(a, xs, ys, xlim, ylim)
-        a.plot(res.q_des[:, ix], res.q_des[:, iy], "k--", lw=1.2, label="desired q_des")
-        a.plot(res.q[:, ix], res.q[:, iy], color="C0", lw=1.6, label="actual q")
+        a.plot(q_des[:, ix], q_des[:, iy], "k--", lw=1.2, label="desired position q_des")
+        a.plot(q[:, ix], q[:, iy], color="C0", lw=1.6, label="position q")
         a.plot(start[ix], start[iy], "o", color="C2", label="start")
         a.plot(xs, ys, "X", color="C3", ms=9, label="contact point")
         a.set_xlim(*xlim)
         a.set_ylim(*ylim)
         a.locator_params(axis="x", nbins=5)
-        a.set_xlabel(f"{AXES[ix]} [m]")
-        a.set_ylabel(f"{AXES[iy]} [m]")
+        a.set_xlabel(f"position {AXES[ix]} [mm]")
+        a.set_ylabel(f"position {AXES[iy]} [mm]")
         a.set_title(_finger_label(i))
         a.grid(True, alpha=0.3)
     axs[0].legend(loc="best", fontsize="small")
@@ -167,8 +205,8 @@ def _plot_paths_world(res: Result, ax: Any) -> Figure:
     if np.allclose(points, DEFAULT_CONTACT_POINTS):
         th = np.linspace(0.0, 2.0 * math.pi, 256)
         a.fill(
-            OBJECT_RADIUS * np.cos(th),
-            OBJECT_RADIUS * np.sin(th),
+            OBJECT_RADIUS * MM * np.cos(th),
+            OBJECT_RADIUS * MM * np.sin(th),
             color="0.85",
             zorder=0,
             label="object",
@@ -179,14 +217,18 @@ def _plot_paths_world(res: Result, ax: Any) -> Figure:
         inward = -np.array([math.copysign(1.0, c), math.copysign(1.0, s)])
         # finger frame -> world: origin at the start, + along each axis toward the object
         q_des, q, qs = (
-            origin + inward * arr[..., 2 * i : 2 * i + 2] for arr in (res.q_des, res.q, points)
+            (origin + inward * arr[..., 2 * i : 2 * i + 2]) * MM
+            for arr in (res.q_des, res.q, points)
         )
-        a.plot(q_des[..., 0], q_des[..., 1], "k--", lw=1.0, label="desired" if i == 0 else None)
+        a.plot(
+            q_des[..., 0], q_des[..., 1], "k--", lw=1.0,
+            label="desired position q_des" if i == 0 else None,
+        )
         a.plot(q[..., 0], q[..., 1], color=f"C{i}", lw=1.6, label=_finger_label(i))
         a.plot(qs[0], qs[1], "X", color=f"C{i}", ms=8)
     a.set_aspect("equal", adjustable="datalim")
-    a.set_xlabel("x [m]")
-    a.set_ylabel("y [m]")
+    a.set_xlabel("world x [mm]")
+    a.set_ylabel("world y [mm]")
     a.set_title(f"Finger paths ({res.config.controller.kind})")
     a.grid(True, alpha=0.3)
     a.legend(loc="best", fontsize="small")
@@ -197,14 +239,15 @@ def _plot_paths_world(res: Result, ax: Any) -> Figure:
 
 
 def _per_axis_against_time(
-    res: Result, ax: Any, values: np.ndarray, ylabel: str, title: str, what: str
+    res: Result, ax: Any, values: np.ndarray, ylabel: str, title: str, what: str, quantity: str
 ) -> Figure:
-    """One panel: a per-axis quantity of every axis against time, with its zero line."""
+    """One panel: a per-axis quantity of every axis against time, with its zero line;
+    the legend names the quantity and each line its axis."""
     fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), what)
     for i, name in enumerate(AXES):
-        a.plot(res.t, values[:, i], label=name)
+        a.plot(res.t, values[:, i], label=f"{quantity} {name}")
     a.axhline(0.0, color="k", lw=0.6)
-    a.set_xlabel("t [s]")
+    a.set_xlabel("time t [s]")
     a.set_ylabel(ylabel)
     a.set_title(f"{title} ({res.config.controller.kind})")
     a.grid(True, alpha=0.3)
@@ -213,9 +256,10 @@ def _per_axis_against_time(
 
 
 def plot_errors(res: Result, ax: Any = None) -> Figure:
-    """Tracking error ``q - q_des`` of every axis against time (paper Figs. 4, 6)."""
+    """Tracking error ``q - q_des`` of every axis against time, in mm (paper Figs. 4, 6)."""
     return _per_axis_against_time(
-        res, ax, res.q - res.q_des, "q - q_des [m]", "Tracking errors", "plot_errors"
+        res, ax, (res.q - res.q_des) * MM, "tracking error q - q_des [mm]", "Tracking errors",
+        "plot_errors", "error",
     )
 
 
@@ -226,12 +270,13 @@ def plot_forces(res: Result, ax: Any = None) -> Figure:
     for i, a in enumerate(axs):
         for j, color in ((0, "C0"), (1, "C1")):
             k = 2 * i + j
-            a.plot(res.t, res.force[:, k], color=color, label=f"{AXES[k]}")
+            a.plot(res.t, res.force[:, k], color=color, label=f"force lambda {AXES[k]}")
             a.plot(
-                res.t, res.force_des[:, k], "--", color=color, lw=1.0, label=f"{AXES[k]} desired"
+                res.t, res.force_des[:, k], "--", color=color, lw=1.0,
+                label=f"desired lambda_d {AXES[k]}",
             )
-        a.set_xlabel("t [s]")
-        a.set_ylabel("force [N]")
+        a.set_xlabel("time t [s]")
+        a.set_ylabel("contact force lambda [N]")
         a.set_title(_finger_label(i))
         a.grid(True, alpha=0.3)
         a.legend(fontsize="small")
@@ -242,41 +287,54 @@ def plot_forces(res: Result, ax: Any = None) -> Figure:
 def plot_force_errors(res: Result, ax: Any = None) -> Figure:
     """Force error ``lambda_d - lambda`` of every axis against time (paper Fig. 9)."""
     return _per_axis_against_time(
-        res, ax, res.force_des - res.force, "lambda_d - lambda [N]", "Force errors",
-        "plot_force_errors",
+        res, ax, res.force_des - res.force, "force error lambda_d - lambda [N]", "Force errors",
+        "plot_force_errors", "force error",
     )
 
 
-def _finish_axis_panels(fig: Figure, axs: Sequence[Axes], title: str) -> Figure:
-    """Label six per-axis force panels (x on top, y below, one column per finger)."""
+def _finish_axis_panels(fig: Figure, axs: Sequence[Axes], title: str, ylabel: str) -> Figure:
+    """Label six per-axis panels (x on top, y below, one column per finger)."""
     for k, a in enumerate(axs):
         a.set_title(AXES[k])
-        a.set_ylabel("[N]")
+        a.set_ylabel(ylabel)
         a.grid(True, alpha=0.3)
     for a in axs[1::2]:
-        a.set_xlabel("t [s]")
+        a.set_xlabel("time t [s]")
     axs[0].legend(fontsize="small")
     fig.suptitle(title)
     return fig
 
 
+TORQUE_PANELS: tuple[str, ...] = ("tau", "pd", "nn", "robust", "force")
+"""The panels of :func:`plot_torques`, in order: the input ``tau``, then each of its terms."""
+
+
 def plot_torques(res: Result, ax: Any = None) -> Figure:
-    """The control input ``tau`` and its terms (``tau_parts``: PD, NN, robust, force
-    loop) per axis; six panels."""
-    fig, axs = _axis_panels(ax, "plot_torques")
-    for k, a in enumerate(axs):
-        a.plot(res.t, res.tau[:, k], color="k", lw=1.4, label="tau")
-        for n, (part, values) in enumerate(res.tau_parts.items()):
-            a.plot(res.t, values[:, k], color=f"C{n}", lw=1.0, label=_PART_LABELS.get(part, part))
-    return _finish_axis_panels(fig, axs, f"Control input and its terms ({res.config.controller.kind})")
+    """The control input ``tau`` and each of its terms (``tau_parts``: PD, NN, robust,
+    force loop), every one in its own panel on its own scale (the force loop's tens of N
+    would flatten the others), all six axes in each: five panels, in the order of
+    :data:`TORQUE_PANELS`. ``ax``: a sequence of 5 Axes."""
+    fig, axs = _panels(ax, len(TORQUE_PANELS), len(TORQUE_PANELS), 1, (10, 11), "plot_torques")
+    for a, part in zip(axs, TORQUE_PANELS):
+        values = res.tau if part == "tau" else res.tau_parts[part]
+        symbol = "tau" if part == "tau" else f"tau_{part}"
+        for i, name in enumerate(AXES):
+            a.plot(res.t, values[:, i], lw=1.0, label=f"{symbol} {name}")
+        a.set_title("control input tau" if part == "tau" else _PART_LABELS[part])
+        quantity = "torque" if part == "tau" else f"{part} term"
+        a.set_ylabel(f"{quantity} {symbol} [N]")
+        a.grid(True, alpha=0.3)
+        a.legend(ncol=6, fontsize="x-small", loc="upper right")
+    axs[-1].set_xlabel("time t [s]")
+    fig.suptitle(f"Control input and its terms ({res.config.controller.kind})")
+    return fig
 
 
 def plot_learning(res: Result, ax: Any = None) -> Figure:
     """The NN's learning: ``weights_norm`` against time (top) and ``f_hat`` against the
     true ``f(h)`` per axis (six panels). ``ax``: a sequence of 7 Axes, the norm's first."""
     if ax is None:
-        plt = _pyplot()
-        fig = plt.figure(figsize=(12, 8), layout="constrained")
+        fig = _figure((12, 8))
         gs = fig.add_gridspec(3, N_FINGERS)
         a_w = fig.add_subplot(gs[0, :])
         axs = [fig.add_subplot(gs[1 + j, i]) for i in range(N_FINGERS) for j in range(2)]
@@ -284,14 +342,16 @@ def plot_learning(res: Result, ax: Any = None) -> Figure:
         fig, all_axes = _panels(ax, 1 + len(AXES), 1, 1, (0, 0), "plot_learning")
         a_w, axs = all_axes[0], all_axes[1:]
     a_w.plot(res.t, res.weights_norm, color="C4")
-    a_w.set_xlabel("t [s]")
-    a_w.set_ylabel("||W||")
+    a_w.set_xlabel("time t [s]")
+    a_w.set_ylabel("weight norm ||W|| [-]")
     a_w.set_title("NN weight norm")
     a_w.grid(True, alpha=0.3)
     for k, a in enumerate(axs):
-        a.plot(res.t, res.f_true[:, k], "k--", lw=1.0, label="f(h) true")
-        a.plot(res.t, res.f_hat[:, k], color="C0", label="f_hat")
-    return _finish_axis_panels(fig, axs, f"Learning ({res.config.controller.kind})")
+        a.plot(res.t, res.f_true[:, k], "k--", lw=1.0, label="true dynamics f(h)")
+        a.plot(res.t, res.f_hat[:, k], color="C0", label="NN estimate f_hat")
+    return _finish_axis_panels(
+        fig, axs, f"Learning ({res.config.controller.kind})", "dynamics f(h) [N]"
+    )
 
 
 # ---------------------------------------------------------------------------- comparison
@@ -302,13 +362,16 @@ def compare(
     labels: Sequence[str] | None = None,
     quantity: str = "error",
     ax: Any = None,
+    title: str | None = None,
 ) -> Figure:
     """Overlay several results.
 
     ``quantity``: ``"error"`` (``q - q_des``, six panels), ``"force"`` (``lambda``, six
     panels, the first result's ``lambda_d`` dashed) or ``"path"`` (three finger-frame
     panels, the first result's desired path dashed and object region shaded).
-    ``labels`` default to each result's controller kind.
+    ``labels`` default to each result's controller kind; ``title`` (default: the quantity
+    and the labels, ``"Tracking errors [mm]: critic vs pd"``) is the figure's overall title.
+    Errors and paths are drawn in mm.
     """
     results = list(results)
     if not results:
@@ -316,43 +379,64 @@ def compare(
     labels = [r.config.controller.kind for r in results] if labels is None else list(labels)
     if len(labels) != len(results):
         raise ValueError(f"got {len(results)} results but {len(labels)} labels")
+    if quantity not in _COMPARE_TITLES:
+        raise ValueError(f"quantity must be 'error', 'force' or 'path', got {quantity!r}")
+    if title is None:
+        title = f"{_COMPARE_TITLES[quantity]}: {' vs '.join(str(lab) for lab in labels)}"
     if quantity == "path":
         fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "compare(quantity='path')")
         first = results[0]
-        points = _expanded(first, "contact", "points")
+        points = _expanded(first, "contact", "points") * MM
+        qs = [r.q * MM for r in results]
+        q_des = first.q_des * MM
         for i, a in enumerate(axs):
             ix, iy = 2 * i, 2 * i + 1
-            xlim = _nanrange(*(r.q[:, ix] for r in results), first.q_des[:, ix], [points[ix]])
-            ylim = _nanrange(*(r.q[:, iy] for r in results), first.q_des[:, iy], [points[iy]])
+            xlim = _nanrange(*(q[:, ix] for q in qs), q_des[:, ix], [points[ix]])
+            ylim = _nanrange(*(q[:, iy] for q in qs), q_des[:, iy], [points[iy]])
             _shade_object(a, points[ix], points[iy], xlim, ylim)
-            a.plot(first.q_des[:, ix], first.q_des[:, iy], "k--", lw=1.0, label="desired")
-            for n, (r, lab) in enumerate(zip(results, labels)):
-                a.plot(r.q[:, ix], r.q[:, iy], color=f"C{n}", label=lab)
+            a.plot(q_des[:, ix], q_des[:, iy], "k--", lw=1.0, label="desired position q_des")
+            for n, (q, lab) in enumerate(zip(qs, labels)):
+                a.plot(q[:, ix], q[:, iy], color=f"C{n}", label=f"position q ({lab})")
             a.set_xlim(*xlim)
             a.set_ylim(*ylim)
             a.locator_params(axis="x", nbins=5)
-            a.set_xlabel(f"{AXES[ix]} [m]")
-            a.set_ylabel(f"{AXES[iy]} [m]")
+            a.set_xlabel(f"position {AXES[ix]} [mm]")
+            a.set_ylabel(f"position {AXES[iy]} [mm]")
             a.set_title(_finger_label(i))
             a.grid(True, alpha=0.3)
         axs[0].legend(fontsize="small")
+        fig.suptitle(title)
         return fig
-    if quantity not in ("error", "force"):
-        raise ValueError(f"quantity must be 'error', 'force' or 'path', got {quantity!r}")
     fig, axs = _axis_panels(ax, f"compare(quantity={quantity!r})")
     for k, a in enumerate(axs):
         if quantity == "force":
-            a.plot(results[0].t, results[0].force_des[:, k], "k--", lw=1.0, label="desired")
+            a.plot(
+                results[0].t, results[0].force_des[:, k], "k--", lw=1.0,
+                label="desired force lambda_d",
+            )
         for n, (r, lab) in enumerate(zip(results, labels)):
-            y = r.q[:, k] - r.q_des[:, k] if quantity == "error" else r.force[:, k]
-            a.plot(r.t, y, color=f"C{n}", label=lab)
+            if quantity == "error":
+                y, what = (r.q[:, k] - r.q_des[:, k]) * MM, "error"
+            else:
+                y, what = r.force[:, k], "force lambda"
+            a.plot(r.t, y, color=f"C{n}", label=f"{what} ({lab})")
         a.set_title(AXES[k])
-        a.set_ylabel("q - q_des [m]" if quantity == "error" else "force [N]")
+        a.set_ylabel(
+            "tracking error q - q_des [mm]" if quantity == "error" else "contact force lambda [N]"
+        )
         a.grid(True, alpha=0.3)
     for a in axs[1::2]:
-        a.set_xlabel("t [s]")
+        a.set_xlabel("time t [s]")
     axs[0].legend(fontsize="small")
+    fig.suptitle(title)
     return fig
+
+
+_COMPARE_TITLES = {
+    "error": "Tracking errors [mm]",
+    "force": "Contact forces [N]",
+    "path": "Paths in each finger's frame [mm]",
+}
 
 
 KINDS: dict[str, Callable[..., Figure]] = {

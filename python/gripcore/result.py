@@ -7,6 +7,9 @@ columns ordered as :data:`AXES`. :meth:`Result.save` writes an ``.npz`` file tha
 
 from __future__ import annotations
 
+import base64
+import html
+import io
 import json
 import os
 from pathlib import Path
@@ -16,16 +19,17 @@ import numpy as np
 
 from . import plot as _plot
 from ._atomic import atomic_file
-from ._axes import AXES, N_AXES
+from ._axes import AXES, N_AXES, axis_index
 from .config import Config
 from .result_file import FORMAT_VERSION as _FORMAT_VERSION
 from .result_file import read_result_file, result_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
     from matplotlib.figure import Figure
 
-__all__ = ["AXES", "QUANTITIES", "Result", "load", "result_path"]
+__all__ = ["AXES", "QUANTITIES", "UNITS", "Result", "load", "result_path"]
 
 QUANTITIES: dict[str, str] = {
     "q": "m",
@@ -45,6 +49,10 @@ QUANTITIES: dict[str, str] = {
 }
 """Per-axis logged quantities (core key -> unit). ``tau`` is the generalized force on
 the finger axis, N (``M v' = tau - F - lambda - tau_d`` with ``M`` in kg)."""
+
+UNITS: tuple[str, ...] = ("columns", "attrs")
+"""Where :meth:`Result.to_pandas` puts the units: in the column names (``"q_x1 [m]"``,
+the default) or in ``DataFrame.attrs["units"]`` with bare names (``"q_x1"``)."""
 
 TAU_PARTS: tuple[str, ...] = ("pd", "nn", "robust", "force")
 """Keys of :attr:`Result.tau_parts`: the terms of ``tau`` (PD, NN, robust, force loop)."""
@@ -153,6 +161,30 @@ class Result:
     def __len__(self) -> int:
         return int(self.t.shape[0])
 
+    def axis(self, name: str) -> dict[str, np.ndarray]:
+        """Every logged per-axis quantity of the axis ``name`` (one of
+        :data:`gripcore.AXES`, ``"x1"`` ... ``"y3"``), each an ``(n,)`` array under its key
+        in :data:`QUANTITIES` (``"q"``, ``"force"``, ``"tau_pd"``, ...), plus ``"error"``
+        (``q - q_des``) and ``"force_error"``: ``res.axis("x1")["q"]`` is ``res.q[:, 0]``.
+        The per-axis metrics of that axis are :meth:`axis_metrics`. An unknown name is a
+        ``ValueError`` that lists the axes."""
+        i = axis_index(name)
+        arrays = self._arrays()
+        out = {key: arrays[key][:, i] for key in QUANTITIES}
+        out["error"] = self.error[:, i]
+        out["force_error"] = self.force_error[:, i]
+        return out
+
+    def axis_metrics(self, name: str) -> dict[str, float | bool]:
+        """The per-axis metrics of the axis ``name``: ``{metric: value on that axis}``
+        (``res.axis_metrics("y2")["rms_tracking_error"]``); booleans stay ``bool``."""
+        i = axis_index(name)
+        out: dict[str, float | bool] = {}
+        for key, v in self.metrics.items():
+            if isinstance(v, np.ndarray) and v.shape == (N_AXES,):
+                out[key] = bool(v[i]) if v.dtype == np.bool_ else float(v[i])
+        return out
+
     def _arrays(self) -> dict[str, np.ndarray]:
         """Every logged array under its core key."""
         out = {"t": self.t}
@@ -163,26 +195,45 @@ class Result:
 
     # ------------------------------------------------------------------ export
 
-    def to_pandas(self, layout: str = "wide") -> pandas.DataFrame:
+    def to_pandas(self, layout: str = "wide", units: str = "columns") -> pandas.DataFrame:
         """The logged arrays as a DataFrame (needs pandas: ``pip install 'gripcore[sweep]'``).
 
         ``layout="wide"``: index ``t [s]``, one column per quantity and axis, named like
         ``"q_x1 [m]"``, ``"force_y2 [N]"``, plus ``"weights_norm"``.
         ``layout="long"``: columns ``t, axis, quantity, unit, value``, one row per sample,
         quantity and axis (``axis`` is ``""`` for ``weights_norm``).
+
+        ``units="attrs"``: bare names instead, easy to type (index ``t``, columns
+        ``"q_x1"``, ``"force_y2"``; no ``unit`` column in the long layout), with the units
+        in ``df.attrs["units"]`` (column or quantity -> unit, ``"t"`` -> ``"s"``,
+        ``weights_norm`` -> ``""``): ``df["q_x1"]``, ``df.attrs["units"]["q_x1"] == "m"``.
         """
         try:
             import pandas as pd
         except ImportError as e:
             raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
+        if units not in UNITS:
+            raise ValueError(f"units must be 'columns' or 'attrs', got {units!r}")
+        bare = units == "attrs"
         arrays = self._arrays()
         if layout == "wide":
             cols: dict[str, np.ndarray] = {}
+            unit_of: dict[str, str] = {"t": "s"}
             for key, unit in QUANTITIES.items():
                 for i, ax in enumerate(AXES):
-                    cols[f"{key}_{ax} [{unit}]"] = arrays[key][:, i]
+                    name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
+                    cols[name] = arrays[key][:, i]
+                    unit_of[f"{key}_{ax}"] = unit
             cols["weights_norm"] = self.weights_norm
-            return pd.DataFrame(cols, index=pd.Index(self.t, name="t [s]"))
+            unit_of["weights_norm"] = ""
+            df = pd.DataFrame(cols, index=pd.Index(self.t, name="t" if bare else "t [s]"))
+            if bare:
+                df.attrs["units"] = unit_of
+            return df
+        if layout == "long" and bare:
+            df = self.to_pandas("long")
+            df.attrs["units"] = {"t": "s", **QUANTITIES, "weights_norm": ""}
+            return df.drop(columns="unit")
         if layout == "long":
             n = len(self)
             frames = []
@@ -211,6 +262,40 @@ class Result:
             )
             return pd.concat(frames, ignore_index=True)
         raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
+
+    def to_xarray(self) -> xarray.Dataset:
+        """The logged arrays as an :class:`xarray.Dataset` (needs xarray:
+        ``pip install 'gripcore[xarray]'``).
+
+        Dimensions ``time`` (coordinate: ``t``, s) and ``axis`` (coordinate: the names
+        :data:`gripcore.AXES`). One variable per key of :data:`QUANTITIES` over
+        ``(time, axis)``, ``weights_norm`` over ``time``; each variable's ``units``
+        attribute is its unit. The dataset's attributes: ``controller`` (the kind),
+        ``mode`` (``sim.mode``) and ``config``, the whole config as TOML
+        (``Config.from_toml_str(ds.attrs["config"])`` gives it back), so
+        ``ds.to_netcdf(path)`` keeps everything needed to rerun it.
+        ``ds["q"].sel(axis="x1")`` is ``res.q[:, 0]``.
+        """
+        try:
+            import xarray as xr
+        except ImportError as e:
+            raise ImportError("Result.to_xarray needs xarray: pip install 'gripcore[xarray]'") from e
+        arrays = self._arrays()
+        data_vars: dict[str, Any] = {
+            key: (("time", "axis"), arrays[key], {"units": unit})
+            for key, unit in QUANTITIES.items()
+        }
+        data_vars["weights_norm"] = (("time",), self.weights_norm, {"units": ""})
+        coords = {
+            "time": ("time", self.t, {"units": "s", "long_name": "time t"}),
+            "axis": ("axis", list(AXES)),
+        }
+        attrs = {
+            "controller": str(self.config.controller.kind),
+            "mode": str(self.config.sim.mode),
+            "config": self.config.to_toml(),
+        }
+        return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON).
@@ -273,6 +358,66 @@ class Result:
 
     # ------------------------------------------------------------------ repr
 
+    def _summary(self) -> list[str]:
+        n = len(self)
+        span = f"t={self.t[0]:g}..{self.t[-1]:g} s" if n else "empty"
+        return [f"controller {self.config.controller.kind}", f"mode {self.config.sim.mode}",
+                f"{n} samples", span]
+
+    def _repr_html_(self) -> str:
+        """Jupyter's view: the run's summary, the per-axis metrics as a table (one column
+        per axis), the scalar metrics, and a small figure of the tracking errors when
+        matplotlib is installed."""
+        esc = html.escape
+        head = ", ".join(esc(p) for p in self._summary())
+        if self.divergence is not None:
+            d = self.divergence
+            head += (f", <b style='color:#b00'>DIVERGED</b> at t={d['t']:g} s on "
+                     f"{esc(AXES[d['axis']] if 0 <= d['axis'] < N_AXES else '?')} "
+                     f"({esc(d['quantity'])})")
+        per_axis = [(k, v) for k, v in self.metrics.items()
+                    if isinstance(v, np.ndarray) and v.shape == (N_AXES,)]
+        scalars = [(k, v) for k, v in self.metrics.items() if not isinstance(v, np.ndarray)]
+        rows = "".join(
+            "<tr><th style='text-align:left'>" + esc(k) + "</th>"
+            + "".join(f"<td>{_cell(x)}</td>" for x in v) + "</tr>"
+            for k, v in per_axis
+        )
+        table = (
+            "<table class='gripcore-metrics'><thead><tr><th>metric</th>"
+            + "".join(f"<th>{esc(a)}</th>" for a in AXES)
+            + f"</tr></thead><tbody>{rows}</tbody></table>"
+        )
+        scalar_rows = "".join(
+            f"<tr><th style='text-align:left'>{esc(k)}</th><td>{_cell(v)}</td></tr>"
+            for k, v in scalars
+        )
+        parts = [f"<div class='gripcore-result'><p><b>Result</b>: {head}</p>", table]
+        if scalar_rows:
+            parts.append(f"<table class='gripcore-scalars'><tbody>{scalar_rows}</tbody></table>")
+        png = self._png()
+        if png is not None:
+            parts.append(f"<img alt='tracking errors' src='data:image/png;base64,{png}'/>")
+        for w in self.warnings:
+            parts.append(f"<p style='color:#a60'>warning: {esc(w)}</p>")
+        parts.append("</div>")
+        return "".join(parts)
+
+    def _png(self) -> str | None:
+        """A small PNG of the tracking errors, base64, or None without matplotlib (or
+        for an empty log)."""
+        if not len(self):
+            return None
+        try:
+            from matplotlib.figure import Figure
+        except ImportError:
+            return None
+        fig = Figure(figsize=(6, 2.6), layout="constrained")
+        _plot.plot_errors(self, ax=fig.add_subplot())
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=72)
+        return base64.b64encode(buf.getvalue()).decode("ascii")
+
     def __repr__(self) -> str:
         n = len(self)
         span = f"t={self.t[0]:g}..{self.t[-1]:g} s" if n else "empty"
@@ -286,6 +431,13 @@ class Result:
         if self.divergence is not None:
             parts.append(f"DIVERGED at t={self.divergence['t']:g} s")
         return f"<Result {', '.join(parts)}>"
+
+
+def _cell(v: Any) -> str:
+    """One metric value as table text: booleans as yes/no, numbers to 4 significant digits."""
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    return f"{float(v):.4g}"
 
 
 def load(path: str | os.PathLike[str]) -> Result:

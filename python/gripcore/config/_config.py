@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import html
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
@@ -10,7 +11,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 from .. import _core
 from ..errors import ConfigError, config_error, in_context, one_error
 from . import _toml
-from ._schema import SCHEMA, FieldSpec, expand
+from ._schema import FIELDS, SCHEMA, FieldSpec, expand
 from ._sections import SECTION_CLASSES, Section, for_core, normalized
 
 __all__ = ["Config"]
@@ -249,8 +250,62 @@ class Config:
         return out
 
     def __repr__(self) -> str:
-        changed = ", ".join(f"{k}={v[0]!r}" for k, v in self.diff().items())
-        return f"Config({changed})"
+        """``Config(controller.kind='critic', ...)``: the controller's kind always, then the
+        fields that differ from ``Config()``."""
+        diff = self.diff()
+        diff.pop("controller.kind", None)
+        changed = [f"controller.kind={self.controller.kind!r}"]
+        changed += [f"{k}={v[0]!r}" for k, v in diff.items()]
+        return f"Config({', '.join(changed)})"
+
+    def _repr_html_(self) -> str:
+        """Jupyter's view: the controller's kind and mode on top, then one table per
+        section (field, value, unit, description from the core's schema), the fields that
+        differ from ``Config()`` highlighted (and counted in the section's heading)."""
+        esc = html.escape
+        diff = self.diff()
+        head = (
+            f"<p><b>Config</b>: controller <code>{esc(str(self.controller.kind))}</code>, "
+            f"mode <code>{esc(str(self.sim.mode))}</code>, "
+            f"{len(diff)} field{'s' if len(diff) != 1 else ''} changed from the defaults</p>"
+        )
+        parts = [f"<div class='gripcore-config'>{head}"]
+        for name, sec in self._sections():
+            specs = FIELDS.get(name, ())
+            changed = sum(1 for e in specs if f"{name}.{e['name']}" in diff)
+            rows = []
+            for e in specs:
+                path = f"{name}.{e['name']}"
+                value = getattr(sec, e["name"])
+                shown = (f"(from {e['derived']})" if value is None and e.get("derived")
+                         else _html_value(value))
+                style = " style='background:#fff3b0;font-weight:bold'" if path in diff else ""
+                mark = " class='changed'" if path in diff else ""
+                rows.append(
+                    f"<tr{mark}{style}><td style='text-align:left'>{esc(e['name'])}</td>"
+                    f"<td style='text-align:left'>{esc(shown)}</td>"
+                    f"<td>{esc(str(e.get('unit') or ''))}</td>"
+                    f"<td style='text-align:left'>{esc(str(e.get('description') or ''))}</td></tr>"
+                )
+            note = f" ({changed} changed)" if changed else ""
+            parts.append(
+                f"<details{' open' if changed or name == 'controller' else ''}>"
+                f"<summary><b>[{esc(name)}]</b>{note}</summary>"
+                "<table><thead><tr><th>field</th><th>value</th><th>unit</th>"
+                f"<th>description</th></tr></thead><tbody>{''.join(rows)}</tbody></table>"
+                "</details>"
+            )
+        parts.append("</div>")
+        return "".join(parts)
+
+
+def _html_value(v: Any) -> str:
+    """A field's value as short text: numbers with :g, tuples in brackets."""
+    if isinstance(v, tuple):
+        return "[" + ", ".join(_html_value(x) for x in v) + "]"
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v)
 
 
 for _name, _cls in SECTION_CLASSES.items():

@@ -79,15 +79,31 @@ def resolve_executor(executor: Any) -> Any:
     )
 
 
-def progress_bar(total: int, progress: Any) -> Any:
-    """A tqdm bar on stderr (off when stderr is not a terminal), or None without tqdm."""
+def progress_bar(total: int, progress: Any, desc: str = "sweep") -> Any:
+    """A ``tqdm.auto`` bar, or None (``progress`` false, or tqdm not installed).
+
+    In a Jupyter kernel ``tqdm.auto`` is the notebook widget, always shown (a kernel's
+    stderr is no terminal, so a plain bar would hide itself there); elsewhere a text bar
+    on stderr, shown when stderr is a terminal (so logs and pipes get no bar lines)."""
     if not progress:
         return None
     try:
-        from tqdm import tqdm
+        from tqdm.auto import tqdm
     except ImportError:  # no bar without tqdm; the sweep itself does not need it
         return None
-    return tqdm(total=total, unit="run", desc="sweep", file=sys.stderr, disable=None, leave=False)
+    if in_notebook(tqdm):
+        return tqdm(total=total, unit="run", desc=desc, leave=False)
+    return tqdm(total=total, unit="run", desc=desc, file=sys.stderr, disable=None, leave=False)
+
+
+def in_notebook(cls: Any) -> bool:
+    """Whether ``cls`` (``tqdm.auto.tqdm``) is tqdm's notebook bar: a Jupyter kernel with
+    ipywidgets."""
+    try:
+        from tqdm.notebook import tqdm as notebook_tqdm
+    except ImportError:  # pragma: no cover - tqdm.notebook imports without IPython
+        return False
+    return isinstance(cls, type) and issubclass(cls, notebook_tqdm)
 
 
 def run_all(

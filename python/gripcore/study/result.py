@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import html
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -105,6 +106,19 @@ class SweepResult:
         if suffix in (".parquet", ".pq"):
             return self.to_parquet(path)
         raise ValueError(f"cannot write {str(path)!r}: the name must end in .csv or .parquet")
+
+    def _repr_html_(self) -> str:
+        """Jupyter's view: the one-line summary, then :attr:`metrics` as pandas shows it
+        (long tables truncated by ``pandas.options.display``)."""
+        table = getattr(self.metrics, "_repr_html_", None)
+        body = table() if table is not None else html.escape(str(self.metrics))
+        warn = "".join(
+            f"<p style='color:#a60'>warning: {html.escape(w)}</p>" for w in self.warnings
+        )
+        return (
+            f"<div class='gripcore-sweep'><p><b>{html.escape(repr(self))}</b></p>"
+            f"{warn}{body}</div>"
+        )
 
     def __repr__(self) -> str:
         runs = "" if self.runs is None else f" x {self.runs} runs"

@@ -57,8 +57,9 @@ def sweep(
             :class:`concurrent.futures.Executor` (``ProcessPoolExecutor``, Dask's
             ``client.get_executor()``), a ``dask.distributed.Client``, or ``"dask"`` for
             the current Dask client.
-        progress: show a tqdm progress bar on stderr (off when stderr is not a terminal,
-            or when tqdm is not installed).
+        progress: show a ``tqdm.auto`` progress bar (default): the notebook widget in
+            Jupyter, a text bar on stderr in a terminal (none when stderr is not a
+            terminal, or when tqdm is not installed). ``False``: no bar.
         keep_results: keep every run's :class:`~gripcore.result.Result` in
             ``SweepResult.results`` (with an executor they are sent back: large).
         threads: core threads per ``simulate_many`` call (None: the core's default, all
