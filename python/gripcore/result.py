@@ -7,9 +7,6 @@ columns ordered as :data:`AXES`. :meth:`Result.save` writes an ``.npz`` file tha
 
 from __future__ import annotations
 
-import base64
-import html
-import io
 import json
 import os
 from pathlib import Path
@@ -17,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
+from . import _result_views as _views
 from . import plot as _plot
 from ._atomic import atomic_file
 from ._axes import AXES, N_AXES, axis_index
@@ -276,26 +274,7 @@ class Result:
         ``ds.to_netcdf(path)`` keeps everything needed to rerun it.
         ``ds["q"].sel(axis="x1")`` is ``res.q[:, 0]``.
         """
-        try:
-            import xarray as xr
-        except ImportError as e:
-            raise ImportError("Result.to_xarray needs xarray: pip install 'gripcore[xarray]'") from e
-        arrays = self._arrays()
-        data_vars: dict[str, Any] = {
-            key: (("time", "axis"), arrays[key], {"units": unit})
-            for key, unit in QUANTITIES.items()
-        }
-        data_vars["weights_norm"] = (("time",), self.weights_norm, {"units": ""})
-        coords = {
-            "time": ("time", self.t, {"units": "s", "long_name": "time t"}),
-            "axis": ("axis", list(AXES)),
-        }
-        attrs = {
-            "controller": str(self.config.controller.kind),
-            "mode": str(self.config.sim.mode),
-            "config": self.config.to_toml(),
-        }
-        return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+        return _views.to_xarray(self)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON).
@@ -368,55 +347,7 @@ class Result:
         """Jupyter's view: the run's summary, the per-axis metrics as a table (one column
         per axis), the scalar metrics, and a small figure of the tracking errors when
         matplotlib is installed."""
-        esc = html.escape
-        head = ", ".join(esc(p) for p in self._summary())
-        if self.divergence is not None:
-            d = self.divergence
-            head += (f", <b style='color:#b00'>DIVERGED</b> at t={d['t']:g} s on "
-                     f"{esc(AXES[d['axis']] if 0 <= d['axis'] < N_AXES else '?')} "
-                     f"({esc(d['quantity'])})")
-        per_axis = [(k, v) for k, v in self.metrics.items()
-                    if isinstance(v, np.ndarray) and v.shape == (N_AXES,)]
-        scalars = [(k, v) for k, v in self.metrics.items() if not isinstance(v, np.ndarray)]
-        rows = "".join(
-            "<tr><th style='text-align:left'>" + esc(k) + "</th>"
-            + "".join(f"<td>{_cell(x)}</td>" for x in v) + "</tr>"
-            for k, v in per_axis
-        )
-        table = (
-            "<table class='gripcore-metrics'><thead><tr><th>metric</th>"
-            + "".join(f"<th>{esc(a)}</th>" for a in AXES)
-            + f"</tr></thead><tbody>{rows}</tbody></table>"
-        )
-        scalar_rows = "".join(
-            f"<tr><th style='text-align:left'>{esc(k)}</th><td>{_cell(v)}</td></tr>"
-            for k, v in scalars
-        )
-        parts = [f"<div class='gripcore-result'><p><b>Result</b>: {head}</p>", table]
-        if scalar_rows:
-            parts.append(f"<table class='gripcore-scalars'><tbody>{scalar_rows}</tbody></table>")
-        png = self._png()
-        if png is not None:
-            parts.append(f"<img alt='tracking errors' src='data:image/png;base64,{png}'/>")
-        for w in self.warnings:
-            parts.append(f"<p style='color:#a60'>warning: {esc(w)}</p>")
-        parts.append("</div>")
-        return "".join(parts)
-
-    def _png(self) -> str | None:
-        """A small PNG of the tracking errors, base64, or None without matplotlib (or
-        for an empty log)."""
-        if not len(self):
-            return None
-        try:
-            from matplotlib.figure import Figure
-        except ImportError:
-            return None
-        fig = Figure(figsize=(6, 2.6), layout="constrained")
-        _plot.plot_errors(self, ax=fig.add_subplot())
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=72)
-        return base64.b64encode(buf.getvalue()).decode("ascii")
+        return _views.result_html(self)
 
     def __repr__(self) -> str:
         n = len(self)
@@ -431,13 +362,6 @@ class Result:
         if self.divergence is not None:
             parts.append(f"DIVERGED at t={self.divergence['t']:g} s")
         return f"<Result {', '.join(parts)}>"
-
-
-def _cell(v: Any) -> str:
-    """One metric value as table text: booleans as yes/no, numbers to 4 significant digits."""
-    if isinstance(v, (bool, np.bool_)):
-        return "yes" if v else "no"
-    return f"{float(v):.4g}"
 
 
 def load(path: str | os.PathLike[str]) -> Result:

@@ -1,0 +1,119 @@
+"""The building blocks of :mod:`gripcore.plot`: new figures (leaving the backend to
+matplotlib), panels, units and the object region."""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._axes import AXES, N_FINGERS
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from .result import Result
+
+MM = 1e3
+"""Metres to millimetres: positions and tracking errors are drawn in mm."""
+
+
+def _matplotlib() -> Any:
+    try:
+        import matplotlib
+    except ImportError as e:
+        raise ImportError("gripcore's plots need matplotlib: pip install 'gripcore[plot]'") from e
+    return matplotlib
+
+
+def _figure(size: tuple[float, float]) -> Figure:
+    """A new figure: made by pyplot when pyplot is imported (so ``plt.show()`` shows it),
+    else a plain :class:`~matplotlib.figure.Figure` (no backend, no display needed)."""
+    _matplotlib()
+    if "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+
+        return plt.figure(figsize=size, layout="constrained")
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
+
+
+def _pyplot() -> Any:
+    """``matplotlib.pyplot``, selecting Agg first if no backend has been chosen: for the
+    command line and the paper's figures, which only write files. The plot functions of
+    this module do not use it (they leave the backend to matplotlib: :func:`_figure`)."""
+    try:
+        import matplotlib
+    except ImportError as e:
+        raise ImportError("gripcore's plots need matplotlib: pip install 'gripcore[plot]'") from e
+    if "matplotlib.pyplot" not in sys.modules:
+        get = getattr(matplotlib.rcParams, "_get_backend_or_none", None)
+        chosen = get() if get is not None else os.environ.get("MPLBACKEND")
+        if not chosen:
+            matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _panels(
+    ax: Any, n: int, nrows: int, ncols: int, size: tuple[float, float], what: str
+) -> tuple[Figure, list[Axes]]:
+    """New ``nrows x ncols`` axes (row-major, first ``n``), or the ``n`` Axes given."""
+    if ax is None:
+        fig = _figure(size)
+        axs = fig.subplots(nrows, ncols, squeeze=False)
+        return fig, list(axs.flat)[:n]
+    axs = [ax] if hasattr(ax, "plot") else list(np.asarray(ax, dtype=object).ravel())
+    if len(axs) != n:
+        wanted = "an Axes" if n == 1 else f"a sequence of {n} Axes"
+        raise ValueError(f"{what} draws {n} panel(s): pass {wanted}, got {len(axs)}")
+    return axs[0].figure, axs
+
+
+def _axis_panels(ax: Any, what: str) -> tuple[Figure, list[Axes]]:
+    """Six panels in axis order x1, y1, ..., laid out with one column per finger
+    (x on top, y below)."""
+    if ax is None:
+        fig = _figure((12, 6))
+        grid = fig.subplots(2, N_FINGERS, sharex=True, squeeze=False)
+        return fig, [grid[j][i] for i in range(N_FINGERS) for j in range(2)]
+    return _panels(ax, len(AXES), 2, N_FINGERS, (12, 6), what)
+
+
+def _finger_label(i: int) -> str:
+    return f"finger {i + 1}"
+
+
+def _expanded(res: Result, section: str, name: str) -> np.ndarray:
+    return np.asarray(res.config.to_core()[section][name], dtype=np.float64)
+
+
+def _nanrange(*arrays: Any) -> tuple[float, float]:
+    vals = np.concatenate([np.ravel(a) for a in arrays])
+    vals = vals[np.isfinite(vals)]
+    if vals.size == 0:
+        return -1.0, 1.0
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.08 * (hi - lo) if hi > lo else max(abs(hi), 1e-3) * 0.1
+    return lo - pad, hi + pad
+
+
+def _shade_object(
+    ax: Axes, xs: float, ys: float, xlim: tuple[float, float], ylim: tuple[float, float]
+) -> None:
+    """Shade the object region ``x > xs or y > ys`` (an L shape), generously past the view."""
+    big = 10.0 * max(xlim[1] - xlim[0], ylim[1] - ylim[0], 1e-3)
+    x0, x1 = xlim[0] - big, xlim[1] + big
+    y0, y1 = ylim[0] - big, ylim[1] + big
+    ax.fill(
+        [xs, x1, x1, x0, x0, xs],
+        [y0, y0, y1, y1, ys, ys],
+        color="0.85",
+        zorder=0,
+        label="object (x > xs or y > ys)",
+    )

@@ -1,0 +1,111 @@
+"""The views of a :class:`~gripcore.result.Result` for notebooks and labelled-data
+tools: :func:`to_xarray` (``Result.to_xarray``) and :func:`result_html`
+(``Result._repr_html_``, with a small inline PNG when matplotlib is installed)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._axes import AXES, N_AXES
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+    from .result import Result
+
+__all__ = ["result_html", "to_xarray"]
+
+
+def to_xarray(res: Result) -> xarray.Dataset:
+    """``res`` as an :class:`xarray.Dataset`: see :meth:`Result.to_xarray
+    <gripcore.result.Result.to_xarray>`."""
+    from .result import QUANTITIES
+
+    try:
+        import xarray as xr
+    except ImportError as e:
+        raise ImportError("Result.to_xarray needs xarray: pip install 'gripcore[xarray]'") from e
+    arrays = res._arrays()
+    data_vars: dict[str, Any] = {
+        key: (("time", "axis"), arrays[key], {"units": unit})
+        for key, unit in QUANTITIES.items()
+    }
+    data_vars["weights_norm"] = (("time",), res.weights_norm, {"units": ""})
+    coords = {
+        "time": ("time", res.t, {"units": "s", "long_name": "time t"}),
+        "axis": ("axis", list(AXES)),
+    }
+    attrs = {
+        "controller": str(res.config.controller.kind),
+        "mode": str(res.config.sim.mode),
+        "config": res.config.to_toml(),
+    }
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+
+
+def result_html(res: Result) -> str:
+    """``res`` as HTML: see :meth:`Result._repr_html_ <gripcore.result.Result._repr_html_>`."""
+    esc = html.escape
+    head = ", ".join(esc(p) for p in res._summary())
+    if res.divergence is not None:
+        d = res.divergence
+        head += (f", <b style='color:#b00'>DIVERGED</b> at t={d['t']:g} s on "
+                 f"{esc(AXES[d['axis']] if 0 <= d['axis'] < N_AXES else '?')} "
+                 f"({esc(d['quantity'])})")
+    per_axis = [(k, v) for k, v in res.metrics.items()
+                if isinstance(v, np.ndarray) and v.shape == (N_AXES,)]
+    scalars = [(k, v) for k, v in res.metrics.items() if not isinstance(v, np.ndarray)]
+    rows = "".join(
+        "<tr><th style='text-align:left'>" + esc(k) + "</th>"
+        + "".join(f"<td>{_cell(x)}</td>" for x in v) + "</tr>"
+        for k, v in per_axis
+    )
+    table = (
+        "<table class='gripcore-metrics'><thead><tr><th>metric</th>"
+        + "".join(f"<th>{esc(a)}</th>" for a in AXES)
+        + f"</tr></thead><tbody>{rows}</tbody></table>"
+    )
+    scalar_rows = "".join(
+        f"<tr><th style='text-align:left'>{esc(k)}</th><td>{_cell(v)}</td></tr>"
+        for k, v in scalars
+    )
+    parts = [f"<div class='gripcore-result'><p><b>Result</b>: {head}</p>", table]
+    if scalar_rows:
+        parts.append(f"<table class='gripcore-scalars'><tbody>{scalar_rows}</tbody></table>")
+    png = _png(res)
+    if png is not None:
+        parts.append(f"<img alt='tracking errors' src='data:image/png;base64,{png}'/>")
+    for w in res.warnings:
+        parts.append(f"<p style='color:#a60'>warning: {esc(w)}</p>")
+    parts.append("</div>")
+    return "".join(parts)
+
+
+def _png(res: Result) -> str | None:
+    """A small PNG of the tracking errors, base64, or None without matplotlib (or for an
+    empty log)."""
+    if not len(res):
+        return None
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        return None
+    from .plot import plot_errors
+
+    fig = Figure(figsize=(6, 2.6), layout="constrained")
+    plot_errors(res, ax=fig.add_subplot())
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=72)
+    return base64.b64encode(buf.getvalue()).decode("ascii")
+
+
+def _cell(v: Any) -> str:
+    """One metric value as table text: booleans as yes/no, numbers to 4 significant digits."""
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    return f"{float(v):.4g}"
