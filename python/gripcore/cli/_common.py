@@ -4,16 +4,27 @@ preset, the config options, and the usage error (exit code 2)."""
 from __future__ import annotations
 
 import argparse
+import difflib
+import json
+import math
+import sys
 import warnings
 from pathlib import Path
 from typing import Any, Sequence, TextIO
 
+from .._axes import AXES
 from ..config import Config, _toml, words
+from ..errors import ConfigError, in_context
 from ..paper import presets
 
 __all__ = [
+    "FORMATS",
     "UsageError",
     "add_config_arguments",
+    "add_output_arguments",
+    "check_names",
+    "dump_json",
+    "jsonable",
     "load_config",
     "parse_grid",
     "parse_set",
@@ -84,18 +95,30 @@ def parse_grid(item: str) -> tuple[str, list[Any]]:
     return key, values
 
 
-def load_config(source: str, controller: str | None, sets: Sequence[str]) -> Config:
-    """A preset (by name) or a TOML file, with ``--controller`` and ``--set`` applied in
-    one validated change."""
-    changes: dict[str, Any] = {}
+def read_source(source: str) -> Config:
+    """A preset (by name), a TOML file, or ``-``: a TOML config read from stdin."""
+    if source == "-":
+        try:
+            return Config.from_toml_str(sys.stdin.read())
+        except ConfigError as e:
+            raise in_context(e, "<stdin>") from None
     if source in presets.PRESETS:
-        cfg = presets.get(source)
-    elif Path(source).is_file():
-        cfg = Config.from_toml(source)
-    else:
-        raise UsageError(
-            f"{source!r} is neither a preset ({', '.join(presets.PRESETS)}) nor a TOML file"
-        )
+        return presets.get(source)
+    if Path(source).is_file():
+        return Config.from_toml(source)
+    close = difflib.get_close_matches(source, list(presets.PRESETS), n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    raise UsageError(
+        f"{source!r} is neither a preset ({', '.join(presets.PRESETS)}), a TOML file, "
+        f"nor - (a TOML config on stdin); {hint}".rstrip("; ")
+    )
+
+
+def load_config(source: str, controller: str | None, sets: Sequence[str]) -> Config:
+    """A preset (by name), a TOML file or ``-`` (stdin), with ``--controller`` and
+    ``--set`` applied in one validated change."""
+    changes: dict[str, Any] = {}
+    cfg = read_source(source)
     if controller is not None:
         changes["controller.kind"] = controller
     changes.update(parse_set(s) for s in sets)
@@ -105,10 +128,12 @@ def load_config(source: str, controller: str | None, sets: Sequence[str]) -> Con
 def add_config_arguments(p: argparse.ArgumentParser, source: str = "config") -> None:
     """The positional config source and ``--controller``, ``--set``."""
     if source == "config":
-        p.add_argument("config", metavar="CONFIG.toml|PRESET",
-                       help="a TOML config file or a preset name")
+        p.add_argument("config", metavar="CONFIG.toml|PRESET|-",
+                       help="a TOML config file, a preset name, or - to read TOML from stdin")
     else:
-        p.add_argument("preset", metavar="PRESET", help="a preset name (see `gripcore presets`)")
+        p.add_argument("preset", metavar="PRESET|CONFIG.toml",
+                       help="a preset name (see `gripcore presets`), a TOML config file, "
+                       "or - to read TOML from stdin")
     p.add_argument("--controller", choices=CONTROLLERS,
                    help="controller kind (overrides the preset's or file's)")
     p.add_argument("--set", action="append", metavar="section.field=value", help=SET_HELP)
@@ -118,3 +143,56 @@ def print_warnings(caught: Sequence[warnings.WarningMessage], err: TextIO) -> No
     """Each caught warning as a ``warning: ...`` line on ``err``."""
     for w in caught:
         print(f"warning: {w.message}", file=err)
+
+
+FORMATS: tuple[str, ...] = ("table", "json", "csv")
+"""The ``--format`` choices."""
+
+
+def add_output_arguments(p: argparse.ArgumentParser, what: str) -> None:
+    """``--format table|json|csv`` and ``--quiet``."""
+    p.add_argument("--format", choices=FORMATS, default="table",
+                   help=f"how to print {what}: an aligned table for people (default), one "
+                   "JSON object, or CSV")
+    p.add_argument("-q", "--quiet", action="store_true",
+                   help="nothing on stderr but errors: no progress bar, no warnings, no notes")
+
+
+def check_names(option: str, names: Sequence[str], known: Sequence[str]) -> None:
+    """Raise a UsageError for the first of ``names`` not in ``known``, with a
+    did-you-mean."""
+    for name in names:
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=1)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            raise UsageError(f"{option}: no metric {name!r}; {hint}metrics are {', '.join(known)}")
+
+
+def jsonable(v: Any) -> Any:
+    """A metric or field value as plain JSON: NaN and infinities as ``null``, numpy
+    scalars as Python ones, a per-axis array of 6 as ``{"x1": ..., ..., "y3": ...}``."""
+    if isinstance(v, str) or v is None:
+        return v
+    if type(v).__name__ in ("bool", "bool_"):
+        return bool(v)
+    if getattr(v, "ndim", 0) == 1 and len(v) == len(AXES):
+        return {a: jsonable(x) for a, x in zip(AXES, v)}
+    if isinstance(v, (list, tuple)) or getattr(v, "ndim", 0) >= 1:
+        return [jsonable(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): jsonable(x) for k, x in v.items()}
+    try:
+        if type(v).__name__ in ("NAType", "NaTType"):
+            return None
+        if isinstance(v, (int,)) or type(v).__name__.startswith(("int", "uint")):
+            return int(v)
+        f = float(v)
+    except (TypeError, ValueError):
+        return str(v)
+    return f if math.isfinite(f) else None
+
+
+def dump_json(obj: Any, out: TextIO) -> None:
+    """``obj`` as one strict JSON document (no NaN) and a newline on ``out``."""
+    json.dump(jsonable(obj), out, indent=2, allow_nan=False)
+    out.write("\n")

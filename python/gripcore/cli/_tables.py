@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 from typing import Any, Sequence
 
 from .._axes import AXES
 from ._common import UsageError
 
-__all__ = ["format_metrics", "format_sweep"]
+__all__ = ["format_metrics", "format_sweep", "metrics_csv", "sweep_metric_names", "sweep_table"]
 
 
 def _fmt(v: Any) -> str:
@@ -41,6 +43,35 @@ def format_metrics(metrics: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _csv_value(v: Any) -> str:
+    if type(v).__name__ in ("bool", "bool_"):
+        return "true" if v else "false"
+    return repr(float(v))
+
+
+def metrics_csv(metrics: dict[str, Any]) -> str:
+    """The metrics as CSV, one row per metric: ``metric,all,x1,...,y3`` (a scalar in
+    ``all``, a per-axis metric in the axis columns), full precision."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["metric", "all", *AXES])
+    for name, value in metrics.items():
+        if getattr(value, "ndim", 0) == 1 and len(value) == len(AXES):
+            w.writerow([name, "", *(_csv_value(x) for x in value)])
+        else:
+            w.writerow([name, _csv_value(value), *([""] * len(AXES))])
+    return buf.getvalue()
+
+
+def sweep_metric_names(summary_columns: Sequence[str], fields: Sequence[str]) -> list[str]:
+    """The metric names behind a sweep summary's columns (``NAME_count`` and
+    ``NAME_maxabs`` as ``NAME``)."""
+    fixed = {"point", "runs", "diverged", *fields}
+    names = [c.rsplit("_", 1)[0] if c.endswith(("_count", "_maxabs")) else c
+             for c in summary_columns if c not in fixed]
+    return list(dict.fromkeys(names))
+
+
 def _fmt_cell(v: Any) -> str:
     if isinstance(v, str):
         return v
@@ -54,12 +85,21 @@ def _fmt_cell(v: Any) -> str:
         return str(v)
 
 
-def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
+def format_sweep(sw: Any, metrics: Sequence[str] | None = None, width: int | None = None) -> str:
+    """A sweep's summary as an aligned text table (see :func:`sweep_table`)."""
+    return sweep_table(sw, metrics, width)[0]
+
+
+def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
+                width: int | None = None) -> tuple[str, list[str]]:
     """A sweep's :meth:`~gripcore.study.SweepResult.summary` as an aligned text table, one
     line per grid point: the swept fields, ``runs`` (when more than one), ``diverged``,
     then the metrics (mean over the point's runs that did not diverge; per-axis metrics
     as ``name_count``, axes where true, or ``name_maxabs``, the largest magnitude).
-    ``metrics``: the metric names to show (default: all)."""
+    ``metrics``: the metric names to show (default: all that fit). ``width``: when
+    ``metrics`` is not given, the metric columns are taken in order while the table stays
+    within ``width`` characters (at least one is shown). Returns the table and the
+    summary columns left out."""
     summary = sw.summary()
     fields = list(sw.fields)
     fixed = {"point", "runs", "diverged", *fields}
@@ -69,8 +109,7 @@ def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
         for name in metrics:
             hits = [c for c in metric_cols if c == name or c in (f"{name}_count", f"{name}_maxabs")]
             if not hits:
-                names = sorted({c.rsplit("_", 1)[0] if c.endswith(("_count", "_maxabs")) else c
-                                for c in metric_cols})
+                names = sweep_metric_names(metric_cols, fields)
                 raise UsageError(f"--metrics: no metric {name!r}; metrics are {', '.join(names)}")
             chosen += hits
         metric_cols = chosen
@@ -93,6 +132,19 @@ def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
             cells.append("-" if int(r["diverged"]) == int(r["runs"]) else _fmt_cell(v))
         rows.append(cells)
     widths = [max(len(row[c]) for row in [header, *rows]) for c in range(len(header))]
+    left_out: list[str] = []
+    if width is not None and not metrics:
+        n_fixed = len(header) - len(metric_cols)
+        used = sum(widths[:n_fixed]) + 2 * (n_fixed - 1)
+        keep = n_fixed
+        for c in range(n_fixed, len(header)):
+            if keep > n_fixed and used + 2 + widths[c] > width:
+                break
+            used += 2 + widths[c]
+            keep += 1
+        left_out = header[keep:]
+        header, widths = header[:keep], widths[:keep]
+        rows = [row[:keep] for row in rows]
     nf = len(fields) or 1
     lines = []
     for row in [header, *rows]:
@@ -100,4 +152,4 @@ def format_sweep(sw: Any, metrics: Sequence[str] | None = None) -> str:
                  for c in range(len(row))]
         lines.append("  ".join(cells).rstrip())
     lines.insert(1, "-" * max(len(line) for line in lines))
-    return "\n".join(lines)
+    return "\n".join(lines), left_out

@@ -12,8 +12,16 @@ from .._atomic import atomic_path, check_writable
 from ..errors import SimulationDiverged
 from ..result import result_path
 from ..simulate import simulate
-from ._common import UsageError, add_config_arguments, load_config, print_warnings
-from ._tables import format_metrics
+from .._axes import AXES
+from ._common import (
+    UsageError,
+    add_config_arguments,
+    add_output_arguments,
+    dump_json,
+    load_config,
+    print_warnings,
+)
+from ._tables import format_metrics, metrics_csv
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..result import Result
@@ -30,9 +38,10 @@ def add_parser(sub: Any) -> None:
     )
     add_config_arguments(p)
     p.add_argument("--plot", metavar="FILE.png", help="save a plot of the run (needs gripcore[plot])")
-    p.add_argument("--plot-kind", choices=tuple(plot.KINDS), default="paths",
-                   help="what --plot draws (default: paths)")
+    p.add_argument("--plot-kind", choices=tuple(plot.KINDS), default=None,
+                   help="what --plot draws (default: paths); needs --plot FILE")
     p.add_argument("--save", metavar="FILE.npz", help="save the result (arrays, metrics, config)")
+    add_output_arguments(p, "the metrics")
     p.set_defaults(func=command)
 
 
@@ -75,6 +84,8 @@ def describe_grid(cfg: Any, steps: Mapping[str, Any]) -> str:
 
 def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run it; exit code 0, or 1 if the run diverged or the plot cannot be drawn."""
+    if args.plot_kind is not None and not args.plot:
+        raise UsageError(f"--plot-kind {args.plot_kind} needs --plot FILE.png (the file to draw it in)")
     cfg = load_config(args.config, args.controller, args.set or [])
     save_path = None
     if args.save:  # checked before the run, not after it
@@ -95,33 +106,72 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         except SimulationDiverged as e:
             print(f"error: {e}", file=err)
             res, code = e.result, 1
-    print_warnings(caught, err)
+    if not args.quiet:
+        print_warnings(caught, err)
     if res is None:
         return code
     header = (
         f"{args.config}: controller {cfg.controller.kind}, {describe_grid(cfg, steps)}, "
         f"{len(res)} samples"
     )
+    # Where the notes (saved, wrote) go: stdout for the table, stderr (unless --quiet)
+    # when stdout holds JSON or CSV.
+    note = out if args.format == "table" else (None if args.quiet else err)
+    doc: dict[str, Any] | None = None
+    if args.format == "json":
+        doc = {
+            "source": args.config,
+            "controller": cfg.controller.kind,
+            "mode": cfg.sim.mode,
+            "t_end": float(steps["end"]),
+            "samples": len(res),
+            "axes": list(AXES),
+            "diverged": None,
+            "metrics": None,
+            "partial_metrics": None,
+            "saved": None,
+            "plot": None,
+        }
     if res.divergence is None:
-        print(header, file=out)
-        print(format_metrics(res.metrics), file=out)
+        if doc is not None:
+            doc["metrics"] = res.metrics
+        elif args.format == "csv":
+            out.write(metrics_csv(res.metrics))
+        else:
+            print(header, file=out)
+            print(format_metrics(res.metrics), file=out)
     else:
-        # Not results: the partial metrics of a diverged run go to stderr, labelled.
+        # Not results: the partial metrics of a diverged run go to stderr, labelled
+        # (in JSON, as "partial_metrics" next to "diverged", "metrics" being null).
         t = res.divergence["t"]
-        print(f"{header}; diverged at t={t:g} s", file=err)
-        print(f"partial metrics, up to t={t:g} s (not a result):", file=err)
-        print(format_metrics(res.metrics), file=err)
+        if doc is not None:
+            doc["diverged"] = dict(res.divergence)
+            doc["partial_metrics"] = res.metrics
+        elif not args.quiet:
+            print(f"{header}; diverged at t={t:g} s", file=err)
+            print(f"partial metrics, up to t={t:g} s (not a result):", file=err)
+            print(format_metrics(res.metrics), file=err)
     if save_path is not None:
         path = res.save(save_path)
-        print(f"saved {path}", file=out)
+        if doc is not None:
+            doc["saved"] = str(path)
+        if note is not None:
+            print(f"saved {path}", file=note)
     if args.plot:
         try:
-            fig = res.plot(args.plot_kind)
+            fig = res.plot(args.plot_kind or "paths")
         except ImportError as e:
             print(f"error: {e}", file=err)
+            if doc is not None:
+                dump_json(doc, out)
             return 1
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=150, format=Path(args.plot).suffix.lower().lstrip("."))
         plot._pyplot().close(fig)
-        print(f"wrote {args.plot}", file=out)
+        if doc is not None:
+            doc["plot"] = args.plot
+        if note is not None:
+            print(f"wrote {args.plot}", file=note)
+    if doc is not None:
+        dump_json(doc, out)
     return code

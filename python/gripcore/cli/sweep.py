@@ -5,13 +5,27 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures
+import shutil
 import warnings
-from typing import Any, TextIO
+from typing import Any, Sequence, TextIO
 
+from .._axes import AXES
+from ..config import Config
+from ..errors import SimulationDiverged
+from ..simulate import simulate
 from ..study import sweep
 from ..study.output import check_out
-from ._common import UsageError, add_config_arguments, load_config, parse_grid, print_warnings
-from ._tables import format_sweep
+from ._common import (
+    UsageError,
+    add_config_arguments,
+    add_output_arguments,
+    check_names,
+    dump_json,
+    load_config,
+    parse_grid,
+    print_warnings,
+)
+from ._tables import sweep_table
 
 __all__ = ["add_parser", "command"]
 
@@ -45,13 +59,70 @@ def add_parser(sub: Any) -> None:
                    help="write every run's row (fields, seed, diverged, metrics) as CSV "
                    "or Parquet")
     p.add_argument("--metrics", metavar="NAME,...",
-                   help="only these metrics in the table (default: all)")
+                   help="only these metrics in the table, checked before the first run "
+                   "(default: as many as fit the terminal's width; --format csv or json "
+                   "give them all)")
     p.add_argument("--threads", type=int, metavar="N", help="core threads (default: all cores)")
     p.add_argument("--processes", type=int, metavar="N",
                    help="run in a pool of N worker processes instead of this one")
     p.add_argument("--no-progress", action="store_true",
                    help="no progress bar (it is off anyway when stderr is not a terminal)")
+    add_output_arguments(p, "the results (table: one line per grid point; json and csv: "
+                         "every run)")
     p.set_defaults(func=command)
+
+
+def metric_names(cfg: Config) -> tuple[list[str], list[str]]:
+    """The names of the metrics a run of ``cfg`` reports, and which of them are
+    per-axis, from a run of a few steps (before the sweep, to check ``--metrics``)."""
+    sim = cfg.sim
+    step = float(sim.dt)
+    if sim.mode == "sampled":
+        step = max(step, 1.0 / float(sim.control_rate))
+    probe = cfg.replace("sim.t_end", min(float(sim.t_end), 3 * step))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            metrics = simulate(probe).metrics
+        except SimulationDiverged as e:
+            metrics = e.result.metrics if e.result is not None else {}
+    per_axis = [k for k, v in metrics.items() if getattr(v, "ndim", 0) == 1]
+    return list(metrics), per_axis
+
+
+def check_metrics(names: Sequence[str], cfg: Config) -> None:
+    """``--metrics`` names, checked against the metrics a run reports (a per-axis one
+    also as ``NAME_count`` or ``NAME_maxabs``), with a did-you-mean."""
+    known, per_axis = metric_names(cfg)
+    if not known:  # pragma: no cover - the probe gave nothing to check against
+        return
+    reduced = {f"{k}_{s}" for k in per_axis for s in ("count", "maxabs")}
+    check_names("--metrics", [n for n in names if n not in reduced], known)
+
+
+def _rows(sw: Any) -> list[dict[str, Any]]:
+    """Every run's row of ``sw.metrics`` with its per-axis metrics as one
+    ``{"x1": ..., ..., "y3": ...}`` value each."""
+    df = sw.metrics
+    cols = list(df.columns)
+    per_axis = {}
+    for c in cols:
+        base, _, axis = c.rpartition("_")
+        if axis in AXES and all(f"{base}_{a}" in cols for a in AXES) and base not in sw.fields:
+            per_axis.setdefault(base, None)
+    grouped = {f"{b}_{a}" for b in per_axis for a in AXES}
+    rows = []
+    for rec in df.to_dict("records"):
+        row: dict[str, Any] = {}
+        for c in cols:
+            if c in grouped:
+                base = c.rpartition("_")[0]
+                if base not in row:
+                    row[base] = {a: rec[f"{base}_{a}"] for a in AXES}
+            else:
+                row[c] = rec[c]
+        rows.append(row)
+    return rows
 
 
 def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -77,6 +148,8 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
     metrics = [m.strip() for m in args.metrics.split(",") if m.strip()] if args.metrics else None
     cfg = load_config(args.config, args.controller, args.set or [])
+    if metrics:
+        check_metrics(metrics, cfg)
     if args.out is not None:
         try:
             check_out(args.out)
@@ -87,7 +160,7 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             return 1
         except OSError as e:
             raise UsageError(f"--out {args.out}: {e}") from None
-    progress = not args.no_progress and err.isatty()
+    progress = not (args.no_progress or args.quiet) and err.isatty()
     executor = None
     if args.processes:
         executor = concurrent.futures.ProcessPoolExecutor(args.processes)
@@ -107,22 +180,46 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     finally:
         if executor is not None:
             executor.shutdown()
-    print_warnings(caught, err)
+    if not args.quiet:
+        print_warnings(caught, err)
     n_points, n = len(sw.points), len(sw)
     points = f"{n_points} grid point{'s' if n_points != 1 else ''}"
     runs = ""
     if sw.runs is not None:
         runs = f" x {sw.runs} run{'s' if sw.runs != 1 else ''} (seed {sw.seed})"
-    table = format_sweep(sw, metrics)
     ctrl = "" if "controller.kind" in sw.fields else f"controller {cfg.controller.kind}, "
-    print(
-        f"{args.config}: {ctrl}{points}{runs}: "
-        f"{n} run{'s' if n != 1 else ''}, {sw.n_diverged} diverged",
-        file=out,
-    )
-    print(table, file=out)
-    if sw.n_diverged:
+    header = (f"{args.config}: {ctrl}{points}{runs}: "
+              f"{n} run{'s' if n != 1 else ''}, {sw.n_diverged} diverged")
+    note = out if args.format == "table" else (None if args.quiet else err)
+    if args.format == "table":
+        width = None if metrics else shutil.get_terminal_size().columns
+        table, left_out = sweep_table(sw, metrics, width)
+        print(header, file=out)
+        print(table, file=out)
+        if left_out and not args.quiet:
+            print(f"note: {len(left_out)} more column{'s' if len(left_out) != 1 else ''} "
+                  f"not shown to fit {width} characters ({', '.join(left_out)}): pick them "
+                  "with --metrics NAME,... or get every value with --format csv", file=err)
+    elif args.format == "csv":
+        if note is not None:
+            print(header, file=note)
+        out.write(sw.metrics.to_csv(index=False))
+    else:
+        dump_json({
+            "source": args.config,
+            "controller": cfg.controller.kind,
+            "fields": list(sw.fields),
+            "points": n_points,
+            "runs": sw.runs,
+            "seed": sw.seed,
+            "n_runs": n,
+            "n_diverged": sw.n_diverged,
+            "axes": list(AXES),
+            "out": args.out,
+            "rows": _rows(sw),
+        }, out)
+    if sw.n_diverged and not args.quiet:
         print(f"warning: {sw.n_diverged} of {n} runs diverged (rows with diverged=True)", file=err)
-    if args.out is not None:
-        print(f"wrote {args.out} ({n} rows)", file=out)
+    if args.out is not None and note is not None:
+        print(f"wrote {args.out} ({n} rows)", file=note)
     return 0
