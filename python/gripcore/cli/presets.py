@@ -91,6 +91,10 @@ def commented_toml(cfg: Config, title: str | None = None) -> str:
             if v is None:
                 src = e.get("derived")
                 lines.append(f"# {e['name']} = ...  (unset: {'same as ' + src if src else 'the default'})")
+            elif e.get("kind") == "matrix":  # a row a line
+                lines.append(f"{e['name']} = [")
+                lines += [f"    {_value(_plain(row))}," for row in v]
+                lines.append("]")
             else:
                 lines.append(f"{e['name']} = {_value(_plain(v))}")
         lines.append("")

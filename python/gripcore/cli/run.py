@@ -145,7 +145,11 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         # (in JSON, as "partial_metrics" next to "diverged", "metrics" being null).
         t = res.divergence["t"]
         if doc is not None:
-            doc["diverged"] = dict(res.divergence)
+            div = dict(res.divergence)
+            axis = div.get("axis")
+            if isinstance(axis, (int,)) and 0 <= axis < len(AXES):  # the name, as in a sweep
+                div["axis_index"], div["axis"] = axis, AXES[axis]
+            doc["diverged"] = div
             doc["partial_metrics"] = res.metrics
         elif not args.quiet:
             print(f"{header}; diverged at t={t:g} s", file=err)
