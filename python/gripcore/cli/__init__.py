@@ -1,15 +1,24 @@
 """The ``gripcore`` command line (entry point ``gripcore.cli:main``).
 
-    gripcore run CONFIG.toml|PRESET [--controller KIND] [--set section.field=value ...]
+    gripcore run CONFIG.toml|PRESET|- [--controller KIND] [--set section.field=value ...]
                  [--plot FILE.png [--plot-kind KIND]] [--save FILE.npz]
-    gripcore presets
-    gripcore config PRESET [--controller KIND] [--set section.field=value ...]
-    gripcore sweep CONFIG.toml|PRESET --grid section.field=v1,v2,... [--grid ...]
+                 [--format table|json|csv] [--quiet]
+    gripcore presets [--format table|json|csv]
+    gripcore config PRESET|CONFIG.toml|- [--controller KIND] [--set section.field=value ...]
+    gripcore sweep CONFIG.toml|PRESET|- --grid section.field=v1,v2,... [--grid ...]
                    [--runs N] [--seed S] [--controller KIND] [--set ...] [--out FILE.csv|.parquet]
                    [--metrics NAME,...] [--threads N] [--processes N] [--no-progress]
+                   [--format table|json|csv] [--quiet]
     gripcore reproduce ...          (gripcore.paper.reproduce)
     gripcore mujoco CONFIG.toml|PRESET [--controller KIND] [--set ...] [--contact limit|native|native-free]
                     [--integrator RK4|Euler|implicit] [--timestep S] [--plot FILE.png]
+
+A config source ``-`` is a TOML config read from stdin (``gripcore config paper_case2 |
+gripcore run -``). ``--format json`` prints one strict JSON object (per-axis metrics as
+``{"x1": ..., ..., "y3": ...}``, NaN and infinities as ``null``), ``--format csv`` every
+value at full precision; ``--quiet`` leaves only errors on stderr (no warnings, progress
+or notes). ``--plot-kind`` without ``--plot`` is a usage error; ``--metrics`` names are
+checked (with a did-you-mean) before the sweep runs.
 
 ``--set`` values are TOML values (``controller.Kv=30``, ``controller.kind="pd"``,
 ``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string
