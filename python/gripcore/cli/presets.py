@@ -10,7 +10,7 @@ from typing import Any, TextIO
 from ..config import Config, _toml
 from ..config._schema import FIELDS
 from ..paper import presets
-from ._common import add_config_arguments, add_output_arguments, dump_json, load_config
+from ._common import FORMATS, add_config_arguments, dump_json, load_config
 
 __all__ = ["add_parsers", "commented_toml"]
 
@@ -18,7 +18,7 @@ __all__ = ["add_parsers", "commented_toml"]
 def add_parsers(sub: Any) -> None:
     """Add ``presets`` and ``config`` to the subparsers ``sub``."""
     p = sub.add_parser("presets", help="list the presets", description="List the presets, one a line.")
-    p.add_argument("--format", choices=("table", "json", "csv"), default="table",
+    p.add_argument("--format", choices=FORMATS, default="table",
                    help="an aligned list (default), a JSON array of {name, description}, "
                    "or CSV with columns name,description")
     p.add_argument("-q", "--quiet", action="store_true", help="accepted for symmetry (nothing "
