@@ -332,7 +332,9 @@ def _table(out, first_header):
     return lines[h].split(), body
 
 
-def test_cli_sweep_prints_a_line_per_grid_point_and_writes_csv(capsys, tmp_path, div_sweep):
+def test_cli_sweep_prints_a_line_per_grid_point_and_writes_csv(capsys, tmp_path, div_sweep,
+                                                              monkeypatch):
+    monkeypatch.setenv("COLUMNS", "1000")  # a terminal wide enough for every column
     csv = tmp_path / "out.csv"
     code = main(["sweep", "paper_case2", "--controller", "pd", "--set", f"sim.t_end={T_END}",
                  "--grid", "controller.Kv=10,30", "--grid",
