@@ -123,18 +123,21 @@ def test_the_last_sample_is_logged_and_the_metrics_cover_the_same_samples():
 # ---------------------------------------------------------------- every array finite
 
 
-@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+@pytest.mark.parametrize("mode", ["continuous", "sampled", "plant"])
 def test_weights_whose_norm_overflows_are_a_divergence(mode):
     # Finite weights, each around 1e200: their Frobenius norm overflows to inf.
     c = gripcore.Config().replace_many({
         "controller.kind": "critic", "controller.Gamma": 7.7e113, "controller.kappa": 0.0,
         "controller.basis": "identity", "controller.P": 1.8e47, "controller.K": 0.4,
-        "sim.mode": mode, "sim.t_end": 0.2, "sim.log_every": 1,
+        "sim.mode": "continuous" if mode == "continuous" else "sampled",
+        "sim.t_end": 0.2, "sim.log_every": 1,
     })
+    # "plant": the same sampled run through the loop over any plant (gripcore's own here).
+    plant = gripcore.Plant(c) if mode == "plant" else None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", gripcore.GripcoreWarning)
         try:
-            res = gripcore.simulate(c)
+            res = gripcore.simulate(c, plant=plant)
         except gripcore.SimulationDiverged as e:
             res = e.result
             assert res.divergence is not None

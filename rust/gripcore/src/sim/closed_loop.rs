@@ -9,6 +9,7 @@
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
 use super::disturbance::{Draw, Environment};
+use super::divergence::{sample_divergence, weights_overflow};
 use super::log::Record;
 use super::params::{Params, SimParams};
 use super::reference::Reference;
@@ -19,33 +20,6 @@ use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
 use crate::integrate::{rk4_with_k1, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
-
-/// The first non-finite value of a sample, as a divergence at its time: the command and
-/// its parts and `f_hat` (`tau`), `f(h)`, the weights' norm (`controller state`), the
-/// contact force and the setpoint. Every array a run returns is finite, or the run is a
-/// divergence.
-fn sample_divergence(r: &Record) -> Option<Divergence> {
-    let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
-    let c = &r.command;
-    let found = bad(&c.tau)
-        .or_else(|| bad(&c.pd))
-        .or_else(|| bad(&c.nn))
-        .or_else(|| bad(&c.robust))
-        .or_else(|| bad(&c.force))
-        .or_else(|| bad(&c.f_hat))
-        .map(|axis| (axis, Quantity::Torque))
-        .or_else(|| bad(&r.f_true).map(|axis| (axis, Quantity::Model)))
-        .or_else(|| (!r.weights_norm.is_finite()).then_some((0, Quantity::Controller)))
-        .or_else(|| bad(&r.force).map(|axis| (axis, Quantity::Position)))
-        .or_else(|| bad(&r.q_des).map(|axis| (axis, Quantity::Position)))
-        .or_else(|| bad(&r.v_des).map(|axis| (axis, Quantity::Velocity)));
-    found.map(|(axis, quantity)| Divergence {
-        t: r.t,
-        axis,
-        quantity,
-        reason: Reason::NotFinite,
-    })
-}
 
 /// What the loop senses at an instant: plant internals, measurement, setpoint.
 struct Sensed {
@@ -301,14 +275,7 @@ impl<C: Controller> ClosedLoop<C> {
                     .first_non_finite()
                     .map(|i| (i % crate::AXES, Quantity::Controller))
             })
-            .or_else(|| {
-                // Finite weights whose norm overflows are a divergence too.
-                let norm = self
-                    .controller
-                    .controller
-                    .weights_norm(&self.controller.state);
-                (!norm.is_finite()).then_some((0, Quantity::Controller))
-            });
+            .or_else(|| weights_overflow(&self.controller));
         found.map(|(axis, quantity)| {
             let finite = match quantity {
                 Quantity::Position => x.q.get(axis).is_some_and(|q| q.is_finite()),
@@ -362,7 +329,7 @@ impl<C: Controller> ClosedLoop<C> {
         };
         // A finite state can still give a non-finite command, f(h) or weights' norm (a
         // sum of squares that overflows): stop before it reaches a sample.
-        if let Some(divergence) = sample_divergence(&record) {
+        if let Some(divergence) = sample_divergence(&record, true) {
             return Step::Diverged(None, divergence);
         }
         if last {

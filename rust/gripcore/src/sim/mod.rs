@@ -6,6 +6,7 @@
 
 pub mod closed_loop;
 pub mod disturbance;
+mod divergence;
 pub mod log;
 pub mod metrics;
 pub mod params;

@@ -16,6 +16,7 @@
 
 use super::closed_loop::Step;
 use super::disturbance::Environment;
+use super::divergence::{sample_divergence, weights_overflow};
 use super::log::{Record, Sink};
 use super::params::{Params, SimParams};
 use super::reference::Reference;
@@ -95,7 +96,8 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                     .state
                     .first_non_finite()
                     .map(|i| (i % crate::AXES, Quantity::Controller))
-            });
+            })
+            .or_else(|| weights_overflow(&self.controller));
         found.map(|(axis, quantity)| {
             let finite =
                 quantity == Quantity::Position && r.q.get(axis).is_some_and(|q| q.is_finite());
@@ -159,27 +161,6 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                 &(reading.v - d.v),
             )
         });
-        let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
-        let found = bad(&cmd.tau)
-            .or_else(|| bad(&cmd.f_hat))
-            .map(|axis| (axis, Quantity::Torque))
-            .or_else(|| {
-                internals
-                    .and_then(|_| bad(&f_true))
-                    .map(|axis| (axis, Quantity::Model))
-            });
-        if let Some((axis, quantity)) = found {
-            let reason = Reason::NotFinite;
-            return Step::Diverged(
-                None,
-                Divergence {
-                    t,
-                    axis,
-                    quantity,
-                    reason,
-                },
-            );
-        }
         let record = Record {
             t,
             q: reading.q,
@@ -193,6 +174,9 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
             f_true,
             weights_norm,
         };
+        if let Some(divergence) = sample_divergence(&record, internals.is_some()) {
+            return Step::Diverged(None, divergence);
+        }
         if last {
             return Step::Finished(record);
         }

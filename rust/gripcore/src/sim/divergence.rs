@@ -1,0 +1,47 @@
+//! What counts as a divergence of a sample or of a controller, for every loop: the closed
+//! loop and the sampled loop over any plant check the same things.
+
+use super::log::Record;
+use crate::control::sampled::SampledController;
+use crate::control::Controller;
+use crate::error::{Divergence, Quantity, Reason};
+use crate::Vector6;
+
+/// The first non-finite value of a sample, as a divergence at its time: the command and
+/// its parts and `f_hat` (`tau`), `f(h)`, the weights' norm (`controller state`), the
+/// contact force and the setpoint. Every array a run returns is finite, or the run is a
+/// divergence. `f(h)` is checked only where the plant's model is known (a plant behind
+/// the `Plant` trait may not give its friction; then `f(h)` is NaN by design).
+pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Divergence> {
+    let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
+    let c = &r.command;
+    let found = bad(&c.tau)
+        .or_else(|| bad(&c.pd))
+        .or_else(|| bad(&c.nn))
+        .or_else(|| bad(&c.robust))
+        .or_else(|| bad(&c.force))
+        .or_else(|| bad(&c.f_hat))
+        .map(|axis| (axis, Quantity::Torque))
+        .or_else(|| {
+            let model = model_known.then(|| bad(&r.f_true)).flatten();
+            model.map(|axis| (axis, Quantity::Model))
+        })
+        .or_else(|| (!r.weights_norm.is_finite()).then_some((0, Quantity::Controller)))
+        .or_else(|| bad(&r.force).map(|axis| (axis, Quantity::Position)))
+        .or_else(|| bad(&r.q_des).map(|axis| (axis, Quantity::Position)))
+        .or_else(|| bad(&r.v_des).map(|axis| (axis, Quantity::Velocity)));
+    found.map(|(axis, quantity)| Divergence {
+        t: r.t,
+        axis,
+        quantity,
+        reason: Reason::NotFinite,
+    })
+}
+
+/// Finite weights whose norm overflows are a divergence of the controller's state too.
+pub(super) fn weights_overflow<C: Controller>(
+    c: &SampledController<C>,
+) -> Option<(usize, Quantity)> {
+    let norm = c.controller.weights_norm(&c.state);
+    (!norm.is_finite()).then_some((0, Quantity::Controller))
+}
