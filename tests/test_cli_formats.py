@@ -297,7 +297,9 @@ def test_sweep_csv_is_every_column_of_every_run(capsys):
     assert main([*SWEEP, "--format", "csv", "--quiet"]) == 0
     captured = capsys.readouterr()
     assert captured.err == ""
-    got = pd.read_csv(io.StringIO(captured.out))
+    # Exact floats: pandas before 3 parses CSV floats to within an ulp by default.
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    got = pd.read_csv(io.StringIO(captured.out), **exact)
     want = _sweep_df()
     assert list(got.columns) == list(want.columns)
     assert len(got) == 2

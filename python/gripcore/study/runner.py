@@ -228,7 +228,9 @@ def read_done(out: Any, fields: Sequence[str], runs: int | None, seeds: Any) -> 
     p = Path(out)
     if not p.exists():
         return None
-    df = pd.read_csv(p) if p.suffix.lower() == ".csv" else pd.read_parquet(p)
+    # Read floats back exactly (pandas before 3 parses CSV floats to within an ulp).
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    df = pd.read_csv(p, **exact) if p.suffix.lower() == ".csv" else pd.read_parquet(p)
     per = 1 if runs is None else runs
     for col in ("point", "run", "seed"):
         if col not in df.columns:
