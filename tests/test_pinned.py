@@ -2,6 +2,10 @@
 core was reorganised, so that no refactor changes a result unseen.
 
 A change here is a change of behaviour: it needs its own commit that says why.
+
+History: the project's own `exp` (rust/gripcore/src/math.rs, replacing the C library's)
+changed four of the six digests; logs moved by at most 1e-15 relative (q not at all at these
+runs' log points; tau 6e-17 N, f_true 9e-16 N, weights' norm 1e-16).
 """
 
 from __future__ import annotations
@@ -74,12 +78,12 @@ def _case(name: str) -> gripcore.Config:
 
 
 PINNED = {
-    "case1_critic": "5460321b6e295964976fcac0b6233216",
-    "case2_pd": "efae15949a8423e3af0d763956883bde",
+    "case1_critic": "499579f6cb84b87fb4594e8877b59d59",
+    "case2_pd": "c4d5c7b0c26644f62fd703bff6e68250",
     "case2_exact_ignore": "db1149c3c8cb3f3a27ecf7764bfab819",
     "case2_pid_sampled": "7e9e1a4bdb4113e9d05442263f16fe2b",
-    "case2_critic_everything": "2dac05961edab76bd24bf396719d573d",
-    "case2_critic_sampled_noise": "7c97dfbe9908626692b9b79c06b443f3",
+    "case2_critic_everything": "52e81bdb7284ed73b4fd1c5eabe77583",
+    "case2_critic_sampled_noise": "6dba5811cc275160b9e16e202ba970cb",
 }
 
 

@@ -106,6 +106,7 @@ pub mod config;
 pub mod control;
 pub mod error;
 pub mod integrate;
+pub mod math;
 pub mod plant;
 pub mod sim;
 
@@ -121,6 +122,10 @@ pub trait Real: nalgebra::RealField + Copy {
     fn of(x: f64) -> Self;
     /// To an `f64` (exact).
     fn to_f64(self) -> f64;
+    /// `exp`, the project's own ([`math`]): the same bits with and without `std`.
+    fn exponential(self) -> Self;
+    /// `tanh`, `libm`'s: the same bits with and without `std`.
+    fn hyperbolic_tangent(self) -> Self;
 }
 
 impl Real for f64 {
@@ -132,6 +137,14 @@ impl Real for f64 {
     fn to_f64(self) -> f64 {
         self
     }
+    #[inline]
+    fn exponential(self) -> Self {
+        math::exp(self)
+    }
+    #[inline]
+    fn hyperbolic_tangent(self) -> Self {
+        libm::tanh(self)
+    }
 }
 
 impl Real for f32 {
@@ -142,6 +155,14 @@ impl Real for f32 {
     #[inline]
     fn to_f64(self) -> f64 {
         f64::from(self)
+    }
+    #[inline]
+    fn exponential(self) -> Self {
+        math::exp_f32(self)
+    }
+    #[inline]
+    fn hyperbolic_tangent(self) -> Self {
+        libm::tanhf(self)
     }
 }
 

@@ -51,7 +51,7 @@ impl Basis {
     pub fn apply<T: Real>(self, h: &Input<T>) -> Input<T> {
         match self {
             Basis::Identity => *h,
-            Basis::Tanh => h.map(|x| x.tanh()),
+            Basis::Tanh => h.map(Real::hyperbolic_tangent),
             Basis::Sigmoid => h.map(logistic),
         }
     }
@@ -86,7 +86,7 @@ impl Squash {
         match self {
             Squash::Logistic => logistic(x),
             Squash::Centered => logistic(x) - T::of(0.5),
-            Squash::Tanh => x.tanh(),
+            Squash::Tanh => x.hyperbolic_tangent(),
         }
     }
 
@@ -96,7 +96,7 @@ impl Squash {
         match self {
             Squash::Logistic | Squash::Centered => logistic_slope(x),
             Squash::Tanh => {
-                let t = x.tanh();
+                let t = x.hyperbolic_tangent();
                 T::one() - t * t
             }
         }
@@ -116,7 +116,7 @@ pub enum SlopeOf {
 /// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
 #[inline]
 pub fn logistic<T: Real>(x: T) -> T {
-    T::one() / (T::one() + (-x).exp())
+    T::one() / (T::one() + (-x).exponential())
 }
 
 /// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.

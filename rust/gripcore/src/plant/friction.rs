@@ -45,7 +45,7 @@ impl<T: Real> LugreAxis<T> {
     #[inline]
     pub fn g(&self, v: T) -> T {
         let x = v / self.vs;
-        (self.fc + (self.fs - self.fc) * (-x * x).exp()) / self.sigma0
+        (self.fc + (self.fs - self.fc) * (-x * x).exponential()) / self.sigma0
     }
 
     /// Bristle rate `z' = v - |v| z / g(v)` (3.2), m/s.
@@ -93,7 +93,7 @@ impl LugreAxis {
         // |v| / g(v) with one division: g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0.
         let x = v / self.vs;
         let rate = libm::fabs(v) * self.sigma0
-            / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x));
+            / (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x));
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
