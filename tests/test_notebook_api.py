@@ -108,26 +108,26 @@ def test_to_xarray_dims_units_and_config(res):
     assert Config.from_toml_str(ds.attrs["config"]) == res.config
 
 
-def _netcdf_engine():
-    for module, engine in (("netCDF4", "netcdf4"), ("h5netcdf", "h5netcdf"), ("scipy", "scipy")):
-        if importlib.util.find_spec(module) is not None:
-            return engine
-    return None
-
-
 def test_to_xarray_netcdf_round_trip(res, tmp_path):
     xr = pytest.importorskip("xarray")
-    engine = _netcdf_engine()
-    if engine is None:
-        pytest.skip("no netCDF engine installed (netCDF4, h5netcdf or scipy): cannot write netCDF")
+    pytest.importorskip("h5netcdf")  # the xarray and test extras install it
+    engine = "h5netcdf"
+    ds = res.to_xarray()
     path = tmp_path / "run.nc"
-    res.to_xarray().to_netcdf(path, engine=engine)
+    ds.to_netcdf(path, engine=engine)
     with xr.open_dataset(path, engine=engine) as back:
         back = back.load()
+    xr.testing.assert_identical(back, ds)  # values, coordinates and every attribute
+    for key, unit in QUANTITIES.items():
+        np.testing.assert_array_equal(back[key].values, res._arrays()[key], err_msg=key)
+        assert back[key].attrs["units"] == unit
     np.testing.assert_array_equal(back["q"].values, res.q)
+    np.testing.assert_array_equal(back["weights_norm"].values, res.weights_norm)
     np.testing.assert_array_equal(back["time"].values, res.t)
+    assert back["time"].attrs["units"] == "s"
     assert tuple(str(a) for a in back["axis"].values) == gripcore.AXES
-    assert back["force"].attrs["units"] == "N"
+    assert back.attrs == {"controller": "critic", "mode": str(res.config.sim.mode),
+                          "config": res.config.to_toml()}
     assert Config.from_toml_str(back.attrs["config"]) == res.config
 
 

@@ -285,7 +285,8 @@ def test_to_parquet_and_csv_round_trip(div_sweep, tmp_path):
 def test_per_axis_grid_value_round_trips(tmp_path):
     pts = [0.03, 0.031, 0.04, 0.01, 0.012, 0.04]
     sw = _sweep(_base(), {"contact.points": [0.03, pts]})
-    assert sw.metrics["contact.points"].tolist() == [[0.03] * 6, pts]
+    cols = [f"contact.points_{a}" for a in AXES]  # one float column per axis
+    assert sw.metrics[cols].to_numpy().tolist() == [[0.03] * 6, pts]
     assert sw.config(1).contact.points == tuple(pts)
     back = pd.read_parquet(sw.to_parquet(tmp_path / "p.parquet"))
     pd.testing.assert_frame_equal(back, sw.metrics)

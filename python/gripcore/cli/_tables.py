@@ -66,7 +66,10 @@ def metrics_csv(metrics: dict[str, Any]) -> str:
 def sweep_metric_names(summary_columns: Sequence[str], fields: Sequence[str]) -> list[str]:
     """The metric names behind a sweep summary's columns (``NAME_count`` and
     ``NAME_maxabs`` as ``NAME``)."""
-    fixed = {"point", "runs", "diverged", *fields}
+    from ..study.frames import field_columns
+
+    cols = list(summary_columns)
+    fixed = {"point", "runs", "diverged", *(c for f in fields for c in field_columns(cols, f))}
     names = [c.rsplit("_", 1)[0] if c.endswith(("_count", "_maxabs")) else c
              for c in summary_columns if c not in fixed]
     return list(dict.fromkeys(names))
@@ -100,9 +103,12 @@ def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
     ``metrics`` is not given, the metric columns are taken in order while the table stays
     within ``width`` characters (at least one is shown). Returns the table and the
     summary columns left out."""
+    from ..study.frames import field_columns, field_value
+
     summary = sw.summary()
     fields = list(sw.fields)
-    fixed = {"point", "runs", "diverged", *fields}
+    scols = list(summary.columns)
+    fixed = {"point", "runs", "diverged", *(c for f in fields for c in field_columns(scols, f))}
     metric_cols = [c for c in summary.columns if c not in fixed]
     if metrics:
         chosen = []
@@ -118,7 +124,8 @@ def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
     rows = []
     first = sw.metrics.groupby("point").head(1).set_index("point")
     for _, r in summary.iterrows():
-        cells = [_fmt_cell(r[f]) for f in fields] if fields else [str(int(r["point"]))]
+        cells = ([_fmt_cell(field_value(r, f, scols)) for f in fields] if fields
+                 else [str(int(r["point"]))])
         if many:
             cells.append(str(int(r["runs"])))
             cells.append(str(int(r["diverged"])))

@@ -14,6 +14,7 @@ from ..config import Config
 from ..errors import SimulationDiverged
 from ..simulate import simulate
 from ..study import sweep
+from ..study.frames import field_columns, field_value
 from ..study.output import check_out
 from ._common import (
     UsageError,
@@ -101,24 +102,29 @@ def check_metrics(names: Sequence[str], cfg: Config) -> None:
 
 
 def _rows(sw: Any) -> list[dict[str, Any]]:
-    """Every run's row of ``sw.metrics`` with its per-axis metrics as one
-    ``{"x1": ..., ..., "y3": ...}`` value each."""
+    """Every run's row of ``sw.metrics`` with its per-axis metrics, and its per-axis
+    swept values, as one ``{"x1": ..., ..., "y3": ...}`` value each."""
     df = sw.metrics
     cols = list(df.columns)
-    per_axis = {}
-    for c in cols:
-        base, _, axis = c.rpartition("_")
-        if axis in AXES and all(f"{base}_{a}" in cols for a in AXES) and base not in sw.fields:
-            per_axis.setdefault(base, None)
-    grouped = {f"{b}_{a}" for b in per_axis for a in AXES}
+    owner: dict[str, str] = {}  # column -> the name it is shown under
+    for f in sw.fields:
+        for c in field_columns(cols, f):
+            owner[c] = f
+    for name, group in sw._metrics_by_name().items():
+        for c in group:
+            owner[c] = name
     rows = []
     for rec in df.to_dict("records"):
         row: dict[str, Any] = {}
         for c in cols:
-            if c in grouped:
-                base = c.rpartition("_")[0]
-                if base not in row:
-                    row[base] = {a: rec[f"{base}_{a}"] for a in AXES}
+            name = owner.get(c, c)
+            if name in row:
+                continue
+            if name in sw.fields:
+                value = field_value(rec, name, cols)
+                row[name] = dict(zip(AXES, value)) if isinstance(value, list) else value
+            elif name != c:
+                row[name] = {a: rec[f"{name}_{a}"] for a in AXES}
             else:
                 row[c] = rec[c]
         rows.append(row)

@@ -13,7 +13,15 @@ from .grid import column_value
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
-__all__ = ["RUN_COLUMNS", "SWEEP_EXTRA", "frame", "pandas_module", "summarize"]
+__all__ = [
+    "RUN_COLUMNS",
+    "SWEEP_EXTRA",
+    "field_columns",
+    "field_value",
+    "frame",
+    "pandas_module",
+    "summarize",
+]
 
 SWEEP_EXTRA = "pip install 'gripcore[sweep]'"
 
@@ -50,6 +58,59 @@ def _metric_columns(records: Sequence[Mapping[str, Any]]) -> dict[str, tuple[str
     return kinds
 
 
+def _field_cols(field: str, points: Sequence[Config], point_idx: Any) -> dict[str, Any]:
+    """The columns of a swept field in the rows of ``point_idx``: one when the field is
+    a scalar at every point of the sweep (not only of these rows: a part of a sweep has
+    the whole sweep's columns); else one float column per axis (``field_x1`` ...
+    ``field_y3``; a matrix field ``field_x1_0`` ..., its row's axis, then the column
+    index), scalars broadcast."""
+    every = [column_value(p.get(field)) for p in points]
+    lists = [np.shape(v) for v in every if isinstance(v, list)]
+    vals = [every[int(p)] for p in point_idx]
+    if not lists:
+        return {field: vals}
+    shape = max(lists, key=len)
+    data = np.empty((len(vals), int(np.prod(shape))))
+    for i, v in enumerate(vals):
+        data[i] = np.broadcast_to(np.asarray(v, dtype=np.float64), shape).ravel()
+    names = _axis_names(field, shape)
+    return {name: data[:, j] for j, name in enumerate(names)}
+
+
+def _axis_names(field: str, shape: tuple[int, ...]) -> list[str]:
+    if len(shape) == 1:
+        return [f"{field}_{ax}" for ax in AXES[: shape[0]]]
+    return [f"{field}_{ax}_{j}" for ax in AXES[: shape[0]] for j in range(shape[1])]
+
+
+def _is_axis_suffix(rest: str) -> bool:
+    axis, _, col = rest.partition("_")
+    return axis in AXES and (not col or col.isdigit())
+
+
+def field_columns(columns: Sequence[str], field: str) -> list[str]:
+    """The columns that hold swept field ``field`` in a sweep's table: ``[field]`` for a
+    scalar value, ``field_x1`` ... ``field_y3`` for a per-axis one (``field_x1_0`` ...
+    for a matrix)."""
+    if field in columns:
+        return [field]
+    pre = f"{field}_"
+    return [c for c in columns if c.startswith(pre) and _is_axis_suffix(c[len(pre):])]
+
+
+def field_value(row: Mapping[str, Any], field: str, columns: Sequence[str]) -> Any:
+    """A swept field's value in one row (a dict or Series): the scalar, or for a
+    per-axis field the list of its six values (a matrix: six lists)."""
+    cols = field_columns(columns, field)
+    if cols == [field]:
+        return row[field]
+    vals = [float(row[c]) for c in cols]
+    if cols and "_" in cols[0][len(field) + 1:]:  # a matrix: field_x1_0 ...
+        width = len(vals) // N_AXES
+        return [vals[i * width:(i + 1) * width] for i in range(N_AXES)]
+    return vals
+
+
 def frame(
     points: Sequence[Config],
     fields: Sequence[str],
@@ -58,8 +119,9 @@ def frame(
     records: Sequence[Mapping[str, Any]],
     rows: Sequence[int] | None = None,
 ) -> pandas.DataFrame:
-    """One row per record: ``point``, the swept fields, :data:`RUN_COLUMNS`, then every
-    metric (per-axis ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
+    """One row per record: ``point``, the swept fields (a per-axis value as one column
+    per axis, :func:`field_columns`), :data:`RUN_COLUMNS`, then every metric (per-axis
+    ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
     ``rows``: the sweep's row index of each record (default ``0..n-1``), for a part of
     a sweep (a finished batch, the rows done before an interruption)."""
     pd = pandas_module()
@@ -69,12 +131,7 @@ def frame(
     point_idx = row_idx // per
     cols: dict[str, Any] = {"point": point_idx}
     for f in fields:
-        vals = [column_value(points[int(p)].get(f)) for p in point_idx]
-        if any(isinstance(v, list) for v in vals):  # a per-axis field: lists throughout
-            vals = [v if isinstance(v, list) else [v] * N_AXES for v in vals]
-            cols[f] = pd.Series(vals, dtype=object)
-        else:
-            cols[f] = vals
+        cols.update(_field_cols(f, points, point_idx))
     cols["run"] = row_idx % per
     if seeds is None:
         cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)
@@ -147,7 +204,8 @@ def summarize(
     out = pd.DataFrame({"point": np.arange(n_points)})
     first = df.groupby("point", sort=True).head(1).set_index("point")
     for f in fields:
-        out[f] = first[f].reindex(out["point"]).to_numpy()
+        for c in field_columns(list(df.columns), f):
+            out[c] = first[c].reindex(out["point"]).to_numpy()
     out["runs"] = df.groupby("point").size().reindex(out["point"]).to_numpy()
     out["diverged"] = df.groupby("point")["diverged"].sum().reindex(out["point"]).to_numpy()
     agg_metrics = agg_metrics.reindex(out["point"])

@@ -12,7 +12,7 @@ from .._sources import coerce_config
 from ..config import Config
 from ..errors import ConfigError, config_error, in_context, one_error
 
-__all__ = ["build_points", "column_value", "draw_seeds", "grid_points"]
+__all__ = ["build_points", "column_value", "draw_seeds", "grid_points", "grid_values", "listed"]
 
 
 def grid_points(grid: Mapping[str, Iterable[Any]]) -> list[dict[str, Any]]:
@@ -41,6 +41,28 @@ def grid_points(grid: Mapping[str, Iterable[Any]]) -> list[dict[str, Any]]:
         keys.append(key)
         values.append(vals)
     return [dict(zip(keys, combo)) for combo in itertools.product(*values)]
+
+
+def listed(grid: Any) -> Any:
+    """``grid`` with each iterable of values made a list (so that it can be read twice);
+    anything else unchanged, for :func:`grid_points` to report."""
+    if not isinstance(grid, Mapping):
+        return grid
+    return {
+        k: list(v) if isinstance(v, Iterable) and not isinstance(v, (str, bytes, Mapping)) else v
+        for k, v in grid.items()
+    }
+
+
+def grid_values(grid: Mapping[str, Sequence[Any]], points: Sequence[Config]) -> dict[str, list[Any]]:
+    """Each grid key's values as the points hold them (validated: ``10`` is ``10.0`` for a
+    float field, a per-axis value a tuple), in the grid's order."""
+    sizes = [len(v) for v in grid.values()]
+    out: dict[str, list[Any]] = {}
+    for d, key in enumerate(grid):
+        stride = int(np.prod(sizes[d + 1:], dtype=np.int64))
+        out[key] = [points[j * stride].get(key) for j in range(sizes[d])]
+    return out
 
 
 def column_value(v: Any) -> Any:

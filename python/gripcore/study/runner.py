@@ -12,7 +12,7 @@ from .. import _core
 from ..errors import ConfigError, GripcoreWarning, config_error, in_context, one_error
 from .executors import resolve_executor, run_all
 from .frames import frame, pandas_module
-from .grid import build_points, draw_seeds
+from .grid import build_points, draw_seeds, grid_values, listed
 from .output import RowWriter
 from .result import SweepResult
 
@@ -90,7 +90,9 @@ def sweep(
     attribute (and in ``out``).
     """
     pandas_module()
+    grid = listed(grid)
     points, fields = build_points(base, grid, configs)
+    axes = grid_values(grid or {}, points) if configs is None else None
     if seed is not None and runs is None:
         runs = 1
     if runs is not None:
@@ -139,13 +141,13 @@ def sweep(
         idx = [r for r, rec in zip(rows, records) if rec is not None]
         finished = [rec for rec in records if rec is not None]
         e.sweep_result = _result(  # type: ignore[attr-defined]
-            part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results
+            part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results, axes
         )
         if writer is not None:
             writer.abort()
         raise
     df = part(done, rows)
-    sw = _result(df, done, points, fields, runs, entropy, kept, keep_results)
+    sw = _result(df, done, points, fields, runs, entropy, kept, keep_results, axes)
     for w in sw.warnings:
         warnings.warn(w, GripcoreWarning, stacklevel=2)
     if writer is not None:
@@ -162,6 +164,7 @@ def _result(
     entropy: Any,
     kept: Any,
     keep_results: bool,
+    grid: dict[str, list[Any]] | None = None,
 ) -> SweepResult:
     """The SweepResult of the finished records (and the rows kept from a file)."""
     seen: dict[str, None] = {}
@@ -181,6 +184,7 @@ def _result(
         runs=runs,
         seed=entropy,
         warnings=tuple(seen),
+        grid=grid,
     )
 
 
