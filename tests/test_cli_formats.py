@@ -1,5 +1,5 @@
 """The command line's machine-readable output (--format json|csv), --quiet, the early
---metrics check, --plot-kind without --plot, the sweep table's width, and `gripcore config`
+--metrics check, --plot-kind implying --plot, the sweep table's width, and `gripcore config`
 (commented TOML of every field, validated --set, a file or stdin as the source)."""
 
 from __future__ import annotations
@@ -101,14 +101,34 @@ def test_run_json_save_and_plot_go_into_the_object(capsys, tmp_path):
     assert doc["saved"] == str(npz) and npz.exists() and captured.err == ""
 
 
-def test_plot_kind_without_plot_is_a_usage_error_before_the_run(capsys, monkeypatch):
-    import gripcore.cli.run as cli_run
+def test_plot_kind_implies_plot_with_a_default_file_name(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("matplotlib")
+    import gripcore.result as result_mod
 
-    calls = []
-    monkeypatch.setattr(cli_run, "simulate", lambda *a: calls.append(a))
-    assert main(["run", "paper_case1", "--plot-kind", "forces"]) == 2
-    err = capsys.readouterr().err
-    assert err.startswith("error: --plot-kind forces needs --plot") and calls == []
+    kinds = []
+    real = result_mod.Result.plot
+    monkeypatch.setattr(result_mod.Result, "plot",
+                        lambda self, kind="paths", **k: kinds.append(kind) or real(self, kind))
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "paper_case1", *SHORT, "--plot-kind", "forces"]) == 0
+    out = capsys.readouterr().out
+    png = tmp_path / "paper_case1-forces.png"
+    assert kinds == ["forces"] and "wrote paper_case1-forces.png" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # a config file: its stem; JSON names the file written
+    toml = tmp_path / "my run.toml"
+    toml.write_text(gripcore.presets.paper_case2("pd").to_toml())
+    assert main(["run", str(toml), *SHORT, "--plot-kind", "errors", "--format", "json", "-q"]) == 0
+    doc = _strict_json(capsys.readouterr().out)
+    assert doc["plot"] == "my run-errors.png" and (tmp_path / "my run-errors.png").stat().st_size
+    # stdin
+    monkeypatch.setattr("sys.stdin", io.StringIO(toml.read_text()))
+    assert main(["run", "-", *SHORT, "--plot-kind", "paths", "-q"]) == 0
+    assert (tmp_path / "stdin-paths.png").stat().st_size > 0 and kinds[-1] == "paths"
+    # --plot FILE still names the file
+    assert main(["run", "paper_case1", *SHORT, "-q", "--plot", "x.svg", "--plot-kind", "torques"]) == 0
+    assert (tmp_path / "x.svg").read_text().lstrip().startswith("<?xml") and kinds[-1] == "torques"
+    assert not (tmp_path / "paper_case1-torques.png").exists()
 
 
 def test_plot_kind_default_is_paths(tmp_path, capsys, monkeypatch):

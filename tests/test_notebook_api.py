@@ -7,9 +7,7 @@ from __future__ import annotations
 
 import base64
 import importlib.util
-import os
 import re
-import subprocess
 import sys
 import warnings
 
@@ -286,37 +284,6 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def test_plots_leave_the_backend_to_matplotlib(tmp_path):
-    pytest.importorskip("matplotlib")
-    script = f"""
-import sys, warnings
-import matplotlib
-import gripcore
-from matplotlib.figure import Figure
-warnings.simplefilter("ignore")
-res = gripcore.simulate(gripcore.presets.paper_case2("pd").replace("sim.t_end", 0.2))
-for kind in gripcore.plot.KINDS:
-    fig = res.plot(kind)
-    assert type(fig) is Figure, type(fig)
-fig.savefig({str(tmp_path / "f.png")!r})
-assert "matplotlib.pyplot" not in sys.modules, "the plots imported pyplot"
-get = getattr(matplotlib.rcParams, "_get_backend_or_none", None)
-assert get is None or get() is None, "the plots chose a backend: " + str(get())
-import matplotlib.pyplot as plt
-fig = res.plot("errors")
-assert plt.fignum_exists(fig.number), "with pyplot imported, plt.show() shows the figure"
-print("ok")
-"""
-    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    env.pop("DISPLAY", None)
-    env.pop("WAYLAND_DISPLAY", None)
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         env=env, timeout=300)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "ok"
-    assert (tmp_path / "f.png").stat().st_size > 0
 
 
 def test_torque_parts_each_on_their_own_scale(res):

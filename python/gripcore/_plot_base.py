@@ -1,11 +1,18 @@
 """The building blocks of :mod:`gripcore.plot`: new figures (leaving the backend to
-matplotlib), panels, units and the object region."""
+matplotlib), panels, units and the object region.
+
+Nothing here selects a backend or imports pyplot: a figure is pyplot's only when the
+caller has imported pyplot (so ``plt.show()`` shows it), and the code that only writes
+files (the command line, ``gripcore reproduce``) draws on plain
+:class:`~matplotlib.figure.Figure` objects (:func:`file_figure`, :func:`plain_figures`),
+which need no backend and no display."""
 
 from __future__ import annotations
 
-import os
+import contextlib
+import contextvars
 import sys
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Iterator
 
 import numpy as np
 
@@ -29,11 +36,27 @@ def _matplotlib() -> Any:
     return matplotlib
 
 
+_PLAIN: contextvars.ContextVar[bool] = contextvars.ContextVar("gripcore_plain_figures",
+                                                             default=False)
+
+
+@contextlib.contextmanager
+def plain_figures() -> Iterator[None]:
+    """Inside, the plot functions make plain Figures even when pyplot is imported: for
+    code that only saves them to files (no figure manager, no window, nothing to close)."""
+    token = _PLAIN.set(True)
+    try:
+        yield
+    finally:
+        _PLAIN.reset(token)
+
+
 def _figure(size: tuple[float, float]) -> Figure:
-    """A new figure: made by pyplot when pyplot is imported (so ``plt.show()`` shows it),
-    else a plain :class:`~matplotlib.figure.Figure` (no backend, no display needed)."""
+    """A new figure: made by pyplot when pyplot is imported (so ``plt.show()`` shows it)
+    and not inside :func:`plain_figures`, else a plain :class:`~matplotlib.figure.Figure`
+    (no backend, no display needed)."""
     _matplotlib()
-    if "matplotlib.pyplot" in sys.modules:
+    if "matplotlib.pyplot" in sys.modules and not _PLAIN.get():
         import matplotlib.pyplot as plt
 
         return plt.figure(figsize=size, layout="constrained")
@@ -42,22 +65,19 @@ def _figure(size: tuple[float, float]) -> Figure:
     return Figure(figsize=size, layout="constrained")
 
 
-def _pyplot() -> Any:
-    """``matplotlib.pyplot``, selecting Agg first if no backend has been chosen: for the
-    command line and the paper's figures, which only write files. The plot functions of
-    this module do not use it (they leave the backend to matplotlib: :func:`_figure`)."""
-    try:
-        import matplotlib
-    except ImportError as e:
-        raise ImportError("gripcore's plots need matplotlib: pip install 'gripcore[plot]'") from e
-    if "matplotlib.pyplot" not in sys.modules:
-        get = getattr(matplotlib.rcParams, "_get_backend_or_none", None)
-        chosen = get() if get is not None else os.environ.get("MPLBACKEND")
-        if not chosen:
-            matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def file_figure(**kwargs: Any) -> Figure:
+    """A plain :class:`~matplotlib.figure.Figure` (``Figure(**kwargs)``) for a figure that
+    is only saved to a file: never pyplot's, whatever is imported, and no backend chosen."""
+    _matplotlib()
+    from matplotlib.figure import Figure
 
-    return plt
+    return Figure(**kwargs)
+
+
+def file_formats() -> dict[str, str]:
+    """The file formats matplotlib can save (extension -> description), asked of a
+    plain Figure's canvas (no backend chosen)."""
+    return dict(file_figure().canvas.get_supported_filetypes())
 
 
 def _panels(

@@ -31,7 +31,6 @@ from ._plot_base import (
     _finger_label,
     _nanrange,
     _panels,
-    _pyplot,  # noqa: F401 - plot._pyplot: used by gripcore.cli and gripcore.paper
     _shade_object,
 )
 from .config.geometry import DEFAULT_CONTACT_POINTS, FINGER_ANGLES_DEG, OBJECT_RADIUS, START_RADIUS

@@ -1,7 +1,7 @@
 """The ``gripcore`` command line (entry point ``gripcore.cli:main``).
 
     gripcore run CONFIG.toml|PRESET|- [--controller KIND] [--set section.field=value ...]
-                 [--plot FILE.png [--plot-kind KIND]] [--save FILE.npz]
+                 [--plot FILE.png] [--plot-kind KIND] [--save FILE.npz]
                  [--format table|json|csv] [--quiet]
     gripcore presets [--format table|json|csv]
     gripcore config PRESET|CONFIG.toml|- [--controller KIND] [--set section.field=value ...]
@@ -17,8 +17,11 @@ A config source ``-`` is a TOML config read from stdin (``gripcore config paper_
 gripcore run -``). ``--format json`` prints one strict JSON object (per-axis metrics as
 ``{"x1": ..., ..., "y3": ...}``, NaN and infinities as ``null``), ``--format csv`` every
 value at full precision; ``--quiet`` leaves only errors on stderr (no warnings, progress
-or notes). ``--plot-kind`` without ``--plot`` is a usage error; ``--metrics`` names are
-checked (with a did-you-mean) before the sweep runs.
+or notes). ``--plot-kind KIND`` implies ``--plot``: without ``--plot FILE`` the plot is
+written to ``NAME-KIND.png`` in the current directory (NAME the preset or the config
+file's name, ``stdin`` for ``-``). ``--metrics`` names are checked (with a did-you-mean)
+before the sweep runs. Plots are drawn on plain matplotlib Figures and saved: no backend
+is chosen and no window opened.
 
 ``--set`` values are TOML values (``controller.Kv=30``, ``controller.kind="pd"``,
 ``contact.points=[0.1,0.1,0.1,0.1,0.1,0.1]``); a bare word is a string

@@ -92,10 +92,10 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 def figure(a: Any) -> Any:
     """Both runs' positions and forces against time, and their difference."""
-    from .. import plot
+    from .._plot_base import file_figure
 
-    plt = plot._pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    fig = file_figure(figsize=(7, 7))
+    axes = fig.subplots(3, 1, sharex=True)
     for k, name in enumerate(("x1", "x2", "y2")):
         j = ("x1", "y1", "x2", "y2", "x3", "y3").index(name)
         axes[0].plot(a.gripcore.t, 1e3 * a.gripcore.q[:, j], color=f"C{k}", label=f"{name} gripcore")

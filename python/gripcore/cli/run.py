@@ -37,9 +37,12 @@ def add_parser(sub: Any) -> None:
         description="Run a simulation of a TOML config or a preset and print its metrics.",
     )
     add_config_arguments(p)
-    p.add_argument("--plot", metavar="FILE.png", help="save a plot of the run (needs gripcore[plot])")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="save a plot of the run in FILE (png, pdf, svg, ...; needs gripcore[plot])")
     p.add_argument("--plot-kind", choices=tuple(plot.KINDS), default=None,
-                   help="what --plot draws (default: paths); needs --plot FILE")
+                   help="what the plot draws (default: paths); without --plot it implies "
+                        "--plot NAME-KIND.png in the current directory (NAME: the preset or "
+                        "the config file's name, 'stdin' for -)")
     p.add_argument("--save", metavar="FILE.npz", help="save the result (arrays, metrics, config)")
     add_output_arguments(p, "the metrics")
     p.set_defaults(func=command)
@@ -48,22 +51,27 @@ def add_parser(sub: Any) -> None:
 def check_plot_name(path: str) -> str:
     """The format of a ``--plot`` file from its name, checked before the run: one
     matplotlib can write (``png``, ``pdf``, ``svg``, ...)."""
+    from .._plot_base import file_formats
+
     ext = Path(path).suffix.lower().lstrip(".")
     try:
-        plt = plot._pyplot()
+        formats = file_formats()
     except ImportError:
         return ext  # reported when the plot is drawn (exit 1)
-    fig = plt.figure()
-    try:
-        formats = fig.canvas.get_supported_filetypes()
-    finally:
-        plt.close(fig)
     if ext not in formats:
         raise UsageError(
             f"--plot {path}: cannot write a {ext or 'suffix-less'!s} file; "
             f"the name must end in one of .{', .'.join(sorted(formats))}"
         )
     return ext
+
+
+def default_plot_name(config: str, kind: str) -> str:
+    """The file ``--plot-kind KIND`` without ``--plot`` draws in: ``NAME-KIND.png`` in the
+    current directory, NAME the preset's name or the config file's stem (``stdin`` for
+    ``-``)."""
+    name = "stdin" if config == "-" else (Path(config).stem or "run")
+    return f"{name}-{kind}.png"
 
 
 def describe_grid(cfg: Any, steps: Mapping[str, Any]) -> str:
@@ -84,8 +92,8 @@ def describe_grid(cfg: Any, steps: Mapping[str, Any]) -> str:
 
 def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run it; exit code 0, or 1 if the run diverged or the plot cannot be drawn."""
-    if args.plot_kind is not None and not args.plot:
-        raise UsageError(f"--plot-kind {args.plot_kind} needs --plot FILE.png (the file to draw it in)")
+    if args.plot_kind is not None and not args.plot:  # --plot-kind implies --plot
+        args.plot = default_plot_name(args.config, args.plot_kind)
     cfg = load_config(args.config, args.controller, args.set or [])
     save_path = None
     if args.save:  # checked before the run, not after it
@@ -162,8 +170,11 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if note is not None:
             print(f"saved {path}", file=note)
     if args.plot:
+        from .._plot_base import plain_figures
+
         try:
-            fig = res.plot(args.plot_kind or "paths")
+            with plain_figures():  # only saved: no pyplot figure, no backend chosen
+                fig = res.plot(args.plot_kind or "paths")
         except ImportError as e:
             print(f"error: {e}", file=err)
             if doc is not None:
@@ -171,7 +182,6 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             return 1
         with atomic_path(args.plot) as tmp:
             fig.savefig(tmp, dpi=150, format=Path(args.plot).suffix.lower().lstrip("."))
-        plot._pyplot().close(fig)
         if doc is not None:
             doc["plot"] = args.plot
         if note is not None:

@@ -15,7 +15,7 @@ import numpy as np
 
 from .._axes import AXES, N_FINGERS
 from .._atomic import atomic_path
-from ..plot import _pyplot
+from .._plot_base import file_figure
 from ..result import Result
 
 __all__ = ["FIGURES", "write"]
@@ -50,14 +50,14 @@ def _pairs(values: np.ndarray) -> str:
 
 def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, ylabel: str,
                  title: str, band: float | None = None, legend: str = "lower right") -> Any:
-    plt = _pyplot()
     finite = values[np.isfinite(values)]
     lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
     if desired is not None:
         hi = max(hi, float(np.nanmax(desired)))
     pad = max(0.08 * (hi - lo), 1e-6)
     lo, hi = lo - pad, hi + pad
-    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.2), sharey=True)
+    fig = file_figure(figsize=(13, 4.2))
+    axs = fig.subplots(1, N_FINGERS, sharey=True)
     fig.subplots_adjust(left=0.06, right=0.99, bottom=0.16, top=0.9, wspace=0.06)
     for i, a in enumerate(axs):
         for j, style in ((0, "-"), (1, "--")):
@@ -83,9 +83,9 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
 
 
 def _paths(res: Result, title: str) -> Any:
-    plt = _pyplot()
     points = np.broadcast_to(np.asarray(res.config.to_core()["contact"]["points"], float), 6) * 1e3
-    fig, axs = plt.subplots(1, N_FINGERS, figsize=(13, 4.5))
+    fig = file_figure(figsize=(13, 4.5))
+    axs = fig.subplots(1, N_FINGERS)
     fig.subplots_adjust(left=0.05, right=0.99, bottom=0.12, top=0.9, wspace=0.22)
     q, qd = res.q * 1e3, res.q_des * 1e3
     for i, a in enumerate(axs):
@@ -128,8 +128,9 @@ def figure(res: Result, kind: str, title: str) -> Any:
 
 def write(results: dict[tuple[str, str], Result], out: Path, suffix: str = "",
           names: Sequence[str] = tuple(FIGURES)) -> list[Path]:
-    """Write the figures whose runs are in ``results`` to ``out``; the paths written."""
-    plt = _pyplot()
+    """Write the figures whose runs are in ``results`` to ``out``; the paths written.
+    They are plain Figures (:func:`~gripcore._plot_base.file_figure`): no backend is
+    chosen, no pyplot imported."""
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for name in names:
@@ -143,6 +144,5 @@ def write(results: dict[tuple[str, str], Result], out: Path, suffix: str = "",
         path = out / f"{name}.png"
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=90, format="png")
-        plt.close(fig)
         paths.append(path)
     return paths
