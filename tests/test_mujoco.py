@@ -5,6 +5,7 @@ Skipped when ``mujoco`` is not installed (``pip install 'gripcore[mujoco]'``; CI
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -94,11 +95,16 @@ def test_native_contact_is_judged_honestly():
     assert free["object_drift"] > 1e-3
 
 
-def test_the_cli(capsys):
+def test_the_cli(capsys, tmp_path):
     from gripcore.cli import main
 
+    png = tmp_path / "m.png"
     code = main(["mujoco", "paper_case1", "--controller", "pd", "--set", "sim.t_end=1.0",
-                 "--set", "reference.duration=1.0"])
+                 "--set", "reference.duration=1.0", "--plot", str(png)])
     out = capsys.readouterr().out
     assert code == 0, out
     assert "MuJoCo vs gripcore (sampled): max |dq|" in out and "rms_tracking_error" in out
+    # the plot: a plain Figure saved to the file, none left open in pyplot
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"wrote {png}" in out
+    if "matplotlib.pyplot" in sys.modules:
+        assert sys.modules["matplotlib.pyplot"].get_fignums() == []
