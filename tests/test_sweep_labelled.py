@@ -5,6 +5,7 @@ fields by name and axis without a regex, and ``SweepResult.to_xarray()`` over
 
 from __future__ import annotations
 
+import importlib.util
 import warnings
 
 import numpy as np
@@ -91,9 +92,18 @@ def test_resume_from_a_csv_with_per_axis_columns(tmp_path, monkeypatch):
 
     monkeypatch.setattr(executors, "run_configs", interrupted)
     out = tmp_path / "rows.csv"
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt) as info:
         _sweep(_base(), grid, runs=2, seed=5, batch_size=2, out=out)
     monkeypatch.undo()
+    if importlib.util.find_spec("xarray") is not None:  # the rows not run are NaN there
+        ds = info.value.sweep_result.to_xarray()
+        assert ds["rms_tracking_error"].dims == ("contact.ks_index", "controller.Kv", "run")
+        done = ds["rms_tracking_error"].values
+        np.testing.assert_array_equal(done[0], full.metrics["rms_tracking_error"].to_numpy()[:4]
+                                      .reshape(2, 2))
+        assert np.isnan(done[1]).all() and np.isnan(ds["diverged"].values[1]).all()
+        assert ds["diverged"].values[0].tolist() == [[0.0, 0.0], [0.0, 0.0]]
+        np.testing.assert_array_equal(ds["seed"].values.reshape(-1), full.metrics["seed"])
     on_disk = pd.read_csv(out, **CSV_EXACT)
     assert len(on_disk) == 4 and on_disk["contact.ks_y3"].dtype == np.float64
     resumed = _sweep(_base(), grid, runs=2, seed=5, batch_size=2, out=out, resume=True)

@@ -9,6 +9,8 @@
     sw.metrics            # pandas DataFrame, one row per run
     sw.summary()          # one row per grid point, metrics averaged over the runs
     sw.to_parquet("sweep.parquet")
+    sw.metric("final_force_error", axis="x1")   # a per-axis metric's column, by name
+    sw.to_xarray()        # an xarray.Dataset over (grid..., run, axis)
 
 Order of the rows (deterministic):
 
@@ -51,8 +53,8 @@ and raised once, per distinct message, when the sweep ends.
 The parts: :mod:`~gripcore.study.grid` (points and seeds), :mod:`~gripcore.study.executors`
 (where the runs go), :mod:`~gripcore.study.frames` (the DataFrames),
 :mod:`~gripcore.study.output` (rows streamed to a file),
-:mod:`~gripcore.study.result` (:class:`SweepResult`), :mod:`~gripcore.study.runner`
-(:func:`sweep`).
+:mod:`~gripcore.study.result` (:class:`SweepResult`), :mod:`~gripcore.study.labelled`
+(``SweepResult.to_xarray``), :mod:`~gripcore.study.runner` (:func:`sweep`).
 """
 
 from __future__ import annotations
