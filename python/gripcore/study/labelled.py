@@ -106,12 +106,12 @@ def _per_axis(values: list[Any]) -> np.ndarray:
     return np.stack([np.broadcast_to(a, (N_AXES,)) for a in arrays])
 
 
-def _grid(sw: SweepResult, col: Any, shape: tuple[int, ...], runs: int, fill: Any) -> np.ndarray:
-    """A column of ``sw.metrics`` laid out over ``shape + (runs,)``; rows that are not
-    in the table hold ``fill`` (the column becomes float for a NaN fill)."""
+def _grid(sw: SweepResult, values: np.ndarray, shape: tuple[int, ...], runs: int,
+          fill: Any) -> np.ndarray:
+    """A column of ``sw.metrics`` (as numpy) laid out over ``shape + (runs,)``; rows that
+    are not in the table hold ``fill`` (the column becomes float for a NaN fill)."""
     n = len(sw.points) * runs
     where = sw.metrics["point"].to_numpy(np.int64) * runs + sw.metrics["run"].to_numpy(np.int64)
-    values = col.to_numpy()
     complete = len(where) == n and np.array_equal(np.sort(where), np.arange(n))
     if complete and values.dtype != object:
         out = np.empty(n, dtype=values.dtype)
@@ -122,14 +122,12 @@ def _grid(sw: SweepResult, col: Any, shape: tuple[int, ...], runs: int, fill: An
     return out.reshape(*shape, runs)
 
 
-def _metric(col: Any, pd: Any) -> Any:
+def _metric(col: Any, pd: Any) -> np.ndarray:
     """A metric column as plain numpy values: a boolean one without NA as bool, else
     float with NaN."""
-    if pd.api.types.is_bool_dtype(col.dtype):
-        if not col.isna().any():
-            return col.astype(bool)
-        return col.astype("Float64").astype(float)
-    return col.astype(float)
+    if pd.api.types.is_bool_dtype(col.dtype) and not col.isna().any():
+        return col.to_numpy(dtype=bool)
+    return col.astype("Float64").to_numpy(dtype=np.float64, na_value=np.nan)
 
 
 def to_xarray(sw: SweepResult) -> xarray.Dataset:
@@ -148,12 +146,12 @@ def to_xarray(sw: SweepResult) -> xarray.Dataset:
     coords["axis"] = ("axis", list(AXES))
     coords["seed"] = (row_dims, _seeds(sw, shape, runs), {"units": ""})
     data: dict[str, Any] = {}
-    div = df["diverged"].astype(bool)
+    div = df["diverged"].to_numpy(dtype=bool)
     data["diverged"] = (row_dims, _grid(sw, div, shape, runs, np.nan), {"units": ""})
-    data["diverged_t"] = (row_dims, _grid(sw, df["diverged_t"], shape, runs, np.nan),
+    data["diverged_t"] = (row_dims, _grid(sw, _metric(df["diverged_t"], pd), shape, runs, np.nan),
                           {"units": "s"})
     for name in ("diverged_axis", "diverged_quantity"):
-        text = df[name].astype(object).where(df[name].notna(), "").astype(str).astype(object)
+        text = np.array(["" if pd.isna(v) else str(v) for v in df[name]], dtype=object)
         data[name] = (row_dims, _grid(sw, text, shape, runs, "").astype(str), {"units": ""})
     for name, cols in sw._metrics_by_name().items():
         unit = {"units": METRIC_UNITS.get(name, "")}
