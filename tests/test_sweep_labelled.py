@@ -290,3 +290,23 @@ def test_cli_sweep_per_axis_values_in_json_csv_and_the_table(capsys):
     lines = capsys.readouterr().out.splitlines()
     assert lines[1].split()[:2] == ["contact.ks", "diverged"]
     assert lines[4].split()[0] == "[300,310,320,330,340,350]"
+
+
+def test_a_swept_matrix_is_one_column_per_entry():
+    from gripcore.cli.sweep import _rows
+
+    base = gripcore.Config().replace_many({"controller.kind": "critic", "sim.t_end": 0.02})
+    b = np.array(base.controller.B)
+    b2 = b.copy()
+    b2[1, 7] = 0.5
+    sw = _sweep(base, {"controller.B": [b.tolist(), b2.tolist()]})
+    cols = [c for c in sw.metrics.columns if c.startswith("controller.B")]
+    assert cols[:2] == ["controller.B_x1_0", "controller.B_x1_1"] and len(cols) == 6 * 24
+    assert cols[24 + 7] == "controller.B_y1_7"
+    assert sw.metrics["controller.B_y1_7"].tolist() == [0.0, 0.5]
+    np.testing.assert_array_equal(sw.field("controller.B", axis="y1").to_numpy()[1], b2[1])
+    assert _rows(sw)[1]["controller.B"]["y1"] == b2[1].tolist()
+    assert sw.config(1).controller.B == tuple(map(tuple, b2))
+    pytest.importorskip("xarray")
+    with pytest.raises(ValueError, match="matrix"):
+        sw.to_xarray()

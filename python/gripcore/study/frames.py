@@ -17,6 +17,7 @@ __all__ = [
     "RUN_COLUMNS",
     "SWEEP_EXTRA",
     "field_columns",
+    "field_shapes",
     "field_value",
     "frame",
     "pandas_module",
@@ -58,18 +59,26 @@ def _metric_columns(records: Sequence[Mapping[str, Any]]) -> dict[str, tuple[str
     return kinds
 
 
-def _field_cols(field: str, points: Sequence[Config], point_idx: Any) -> dict[str, Any]:
-    """The columns of a swept field in the rows of ``point_idx``: one when the field is
-    a scalar at every point of the sweep (not only of these rows: a part of a sweep has
-    the whole sweep's columns); else one float column per axis (``field_x1`` ...
-    ``field_y3``; a matrix field ``field_x1_0`` ..., its row's axis, then the column
-    index), scalars broadcast."""
-    every = [column_value(p.get(field)) for p in points]
-    lists = [np.shape(v) for v in every if isinstance(v, list)]
-    vals = [every[int(p)] for p in point_idx]
-    if not lists:
+def field_shapes(points: Sequence[Config], fields: Sequence[str]) -> dict[str, tuple[int, ...]]:
+    """Each swept field's shape over the whole sweep: ``()`` when it is a scalar at every
+    point, ``(6,)`` when some point gives six per-axis values, ``(6, 24)`` for a matrix.
+    Computed once per sweep, so that every part of it (a streamed batch) has the whole
+    sweep's columns."""
+    out: dict[str, tuple[int, ...]] = {}
+    for f in fields:
+        shapes = [np.shape(v) for v in (column_value(p.get(f)) for p in points)
+                  if isinstance(v, list)]
+        out[f] = max(shapes, key=len) if shapes else ()
+    return out
+
+
+def _field_cols(field: str, shape: tuple[int, ...], vals: Sequence[Any]) -> dict[str, Any]:
+    """The columns of a swept field of ``shape`` (:func:`field_shapes`): one for a
+    scalar; else one float column per axis (``field_x1`` ... ``field_y3``; a matrix
+    field ``field_x1_0`` ..., its row's axis, then the column index), scalars broadcast."""
+    vals = [column_value(v) for v in vals]
+    if not shape:
         return {field: vals}
-    shape = max(lists, key=len)
     data = np.empty((len(vals), int(np.prod(shape))))
     for i, v in enumerate(vals):
         data[i] = np.broadcast_to(np.asarray(v, dtype=np.float64), shape).ravel()
@@ -118,20 +127,23 @@ def frame(
     seeds: Sequence[int] | None,
     records: Sequence[Mapping[str, Any]],
     rows: Sequence[int] | None = None,
+    shapes: Mapping[str, tuple[int, ...]] | None = None,
 ) -> pandas.DataFrame:
     """One row per record: ``point``, the swept fields (a per-axis value as one column
     per axis, :func:`field_columns`), :data:`RUN_COLUMNS`, then every metric (per-axis
     ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
     ``rows``: the sweep's row index of each record (default ``0..n-1``), for a part of
-    a sweep (a finished batch, the rows done before an interruption)."""
+    a sweep (a finished batch, the rows done before an interruption). ``shapes``: the
+    fields' :func:`field_shapes` (computed from ``points`` when not given)."""
     pd = pandas_module()
     per = 1 if runs is None else runs
     n = len(records)
     row_idx = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
     point_idx = row_idx // per
     cols: dict[str, Any] = {"point": point_idx}
+    shapes = field_shapes(points, fields) if shapes is None else shapes
     for f in fields:
-        cols.update(_field_cols(f, points, point_idx))
+        cols.update(_field_cols(f, shapes[f], [points[int(p)].get(f) for p in point_idx]))
     cols["run"] = row_idx % per
     if seeds is None:
         cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)

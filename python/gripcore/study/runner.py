@@ -11,7 +11,7 @@ import numpy as np
 from .. import _core
 from ..errors import ConfigError, GripcoreWarning, config_error, in_context, one_error
 from .executors import resolve_executor, run_all
-from .frames import frame, pandas_module
+from .frames import field_shapes, frame, pandas_module
 from .grid import build_points, draw_seeds, grid_values, listed
 from .output import RowWriter
 from .result import SweepResult
@@ -123,8 +123,10 @@ def sweep(
     rows = [i for i in range(len(todo)) if kept is None or i not in kept.index]
     records: list[dict[str, Any] | None] = [None] * len(rows)
 
+    shapes = field_shapes(points, fields)  # once: every part has the whole sweep's columns
+
     def part(recs: Sequence[dict[str, Any]], idx: Sequence[int]) -> Any:
-        return frame(points, fields, runs, seeds, recs, rows=idx)
+        return frame(points, fields, runs, seeds, recs, rows=idx, shapes=shapes)
 
     def on_done(s: int, recs: list[dict[str, Any]]) -> None:
         if writer is not None:
