@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import html
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -54,7 +55,7 @@ class SweepResult:
     points: list[Config]
     runs: int | None = None
     seed: Any = None
-    warnings: tuple[str, ...] = field(default_factory=tuple)
+    warnings: tuple[str, ...] = dataclass_field(default_factory=tuple)
     grid: dict[str, list[Any]] | None = None
 
     def __len__(self) -> int:
