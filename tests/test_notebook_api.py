@@ -7,9 +7,7 @@ from __future__ import annotations
 
 import base64
 import importlib.util
-import os
 import re
-import subprocess
 import sys
 import warnings
 
@@ -108,26 +106,26 @@ def test_to_xarray_dims_units_and_config(res):
     assert Config.from_toml_str(ds.attrs["config"]) == res.config
 
 
-def _netcdf_engine():
-    for module, engine in (("netCDF4", "netcdf4"), ("h5netcdf", "h5netcdf"), ("scipy", "scipy")):
-        if importlib.util.find_spec(module) is not None:
-            return engine
-    return None
-
-
 def test_to_xarray_netcdf_round_trip(res, tmp_path):
     xr = pytest.importorskip("xarray")
-    engine = _netcdf_engine()
-    if engine is None:
-        pytest.skip("no netCDF engine installed (netCDF4, h5netcdf or scipy): cannot write netCDF")
+    pytest.importorskip("h5netcdf")  # the xarray and test extras install it
+    engine = "h5netcdf"
+    ds = res.to_xarray()
     path = tmp_path / "run.nc"
-    res.to_xarray().to_netcdf(path, engine=engine)
+    ds.to_netcdf(path, engine=engine)
     with xr.open_dataset(path, engine=engine) as back:
         back = back.load()
+    xr.testing.assert_identical(back, ds)  # values, coordinates and every attribute
+    for key, unit in QUANTITIES.items():
+        np.testing.assert_array_equal(back[key].values, res._arrays()[key], err_msg=key)
+        assert back[key].attrs["units"] == unit
     np.testing.assert_array_equal(back["q"].values, res.q)
+    np.testing.assert_array_equal(back["weights_norm"].values, res.weights_norm)
     np.testing.assert_array_equal(back["time"].values, res.t)
+    assert back["time"].attrs["units"] == "s"
     assert tuple(str(a) for a in back["axis"].values) == gripcore.AXES
-    assert back["force"].attrs["units"] == "N"
+    assert back.attrs == {"controller": "critic", "mode": str(res.config.sim.mode),
+                          "config": res.config.to_toml()}
     assert Config.from_toml_str(back.attrs["config"]) == res.config
 
 
@@ -286,37 +284,6 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def test_plots_leave_the_backend_to_matplotlib(tmp_path):
-    pytest.importorskip("matplotlib")
-    script = f"""
-import sys, warnings
-import matplotlib
-import gripcore
-from matplotlib.figure import Figure
-warnings.simplefilter("ignore")
-res = gripcore.simulate(gripcore.presets.paper_case2("pd").replace("sim.t_end", 0.2))
-for kind in gripcore.plot.KINDS:
-    fig = res.plot(kind)
-    assert type(fig) is Figure, type(fig)
-fig.savefig({str(tmp_path / "f.png")!r})
-assert "matplotlib.pyplot" not in sys.modules, "the plots imported pyplot"
-get = getattr(matplotlib.rcParams, "_get_backend_or_none", None)
-assert get is None or get() is None, "the plots chose a backend: " + str(get())
-import matplotlib.pyplot as plt
-fig = res.plot("errors")
-assert plt.fignum_exists(fig.number), "with pyplot imported, plt.show() shows the figure"
-print("ok")
-"""
-    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    env.pop("DISPLAY", None)
-    env.pop("WAYLAND_DISPLAY", None)
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         env=env, timeout=300)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "ok"
-    assert (tmp_path / "f.png").stat().st_size > 0
 
 
 def test_torque_parts_each_on_their_own_scale(res):

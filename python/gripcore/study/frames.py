@@ -13,7 +13,16 @@ from .grid import column_value
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
-__all__ = ["RUN_COLUMNS", "SWEEP_EXTRA", "frame", "pandas_module", "summarize"]
+__all__ = [
+    "RUN_COLUMNS",
+    "SWEEP_EXTRA",
+    "field_columns",
+    "field_shapes",
+    "field_value",
+    "frame",
+    "pandas_module",
+    "summarize",
+]
 
 SWEEP_EXTRA = "pip install 'gripcore[sweep]'"
 
@@ -50,6 +59,67 @@ def _metric_columns(records: Sequence[Mapping[str, Any]]) -> dict[str, tuple[str
     return kinds
 
 
+def field_shapes(points: Sequence[Config], fields: Sequence[str]) -> dict[str, tuple[int, ...]]:
+    """Each swept field's shape over the whole sweep: ``()`` when it is a scalar at every
+    point, ``(6,)`` when some point gives six per-axis values, ``(6, 24)`` for a matrix.
+    Computed once per sweep, so that every part of it (a streamed batch) has the whole
+    sweep's columns."""
+    out: dict[str, tuple[int, ...]] = {}
+    for f in fields:
+        shapes = [np.shape(v) for v in (column_value(p.get(f)) for p in points)
+                  if isinstance(v, list)]
+        out[f] = max(shapes, key=len) if shapes else ()
+    return out
+
+
+def _field_cols(field: str, shape: tuple[int, ...], vals: Sequence[Any]) -> dict[str, Any]:
+    """The columns of a swept field of ``shape`` (:func:`field_shapes`): one for a
+    scalar; else one float column per axis (``field_x1`` ... ``field_y3``; a matrix
+    field ``field_x1_0`` ..., its row's axis, then the column index), scalars broadcast."""
+    vals = [column_value(v) for v in vals]
+    if not shape:
+        return {field: vals}
+    data = np.empty((len(vals), int(np.prod(shape))))
+    for i, v in enumerate(vals):
+        data[i] = np.broadcast_to(np.asarray(v, dtype=np.float64), shape).ravel()
+    names = _axis_names(field, shape)
+    return {name: data[:, j] for j, name in enumerate(names)}
+
+
+def _axis_names(field: str, shape: tuple[int, ...]) -> list[str]:
+    if len(shape) == 1:
+        return [f"{field}_{ax}" for ax in AXES[: shape[0]]]
+    return [f"{field}_{ax}_{j}" for ax in AXES[: shape[0]] for j in range(shape[1])]
+
+
+def _is_axis_suffix(rest: str) -> bool:
+    axis, _, col = rest.partition("_")
+    return axis in AXES and (not col or col.isdigit())
+
+
+def field_columns(columns: Sequence[str], field: str) -> list[str]:
+    """The columns that hold swept field ``field`` in a sweep's table: ``[field]`` for a
+    scalar value, ``field_x1`` ... ``field_y3`` for a per-axis one (``field_x1_0`` ...
+    for a matrix)."""
+    if field in columns:
+        return [field]
+    pre = f"{field}_"
+    return [c for c in columns if c.startswith(pre) and _is_axis_suffix(c[len(pre):])]
+
+
+def field_value(row: Mapping[str, Any], field: str, columns: Sequence[str]) -> Any:
+    """A swept field's value in one row (a dict or Series): the scalar, or for a
+    per-axis field the list of its six values (a matrix: six lists)."""
+    cols = field_columns(columns, field)
+    if cols == [field]:
+        return row[field]
+    vals = [float(row[c]) for c in cols]
+    if cols and "_" in cols[0][len(field) + 1:]:  # a matrix: field_x1_0 ...
+        width = len(vals) // N_AXES
+        return [vals[i * width:(i + 1) * width] for i in range(N_AXES)]
+    return vals
+
+
 def frame(
     points: Sequence[Config],
     fields: Sequence[str],
@@ -57,24 +127,23 @@ def frame(
     seeds: Sequence[int] | None,
     records: Sequence[Mapping[str, Any]],
     rows: Sequence[int] | None = None,
+    shapes: Mapping[str, tuple[int, ...]] | None = None,
 ) -> pandas.DataFrame:
-    """One row per record: ``point``, the swept fields, :data:`RUN_COLUMNS`, then every
-    metric (per-axis ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
+    """One row per record: ``point``, the swept fields (a per-axis value as one column
+    per axis, :func:`field_columns`), :data:`RUN_COLUMNS`, then every metric (per-axis
+    ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
     ``rows``: the sweep's row index of each record (default ``0..n-1``), for a part of
-    a sweep (a finished batch, the rows done before an interruption)."""
+    a sweep (a finished batch, the rows done before an interruption). ``shapes``: the
+    fields' :func:`field_shapes` (computed from ``points`` when not given)."""
     pd = pandas_module()
     per = 1 if runs is None else runs
     n = len(records)
     row_idx = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
     point_idx = row_idx // per
     cols: dict[str, Any] = {"point": point_idx}
+    shapes = field_shapes(points, fields) if shapes is None else shapes
     for f in fields:
-        vals = [column_value(points[int(p)].get(f)) for p in point_idx]
-        if any(isinstance(v, list) for v in vals):  # a per-axis field: lists throughout
-            vals = [v if isinstance(v, list) else [v] * N_AXES for v in vals]
-            cols[f] = pd.Series(vals, dtype=object)
-        else:
-            cols[f] = vals
+        cols.update(_field_cols(f, shapes[f], [points[int(p)].get(f) for p in point_idx]))
     cols["run"] = row_idx % per
     if seeds is None:
         cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)
@@ -147,7 +216,8 @@ def summarize(
     out = pd.DataFrame({"point": np.arange(n_points)})
     first = df.groupby("point", sort=True).head(1).set_index("point")
     for f in fields:
-        out[f] = first[f].reindex(out["point"]).to_numpy()
+        for c in field_columns(list(df.columns), f):
+            out[c] = first[c].reindex(out["point"]).to_numpy()
     out["runs"] = df.groupby("point").size().reindex(out["point"]).to_numpy()
     out["diverged"] = df.groupby("point")["diverged"].sum().reindex(out["point"]).to_numpy()
     agg_metrics = agg_metrics.reindex(out["point"])
