@@ -4,11 +4,26 @@ use crate::Real;
 use nalgebra::SMatrix;
 
 /// A state that RK4 can integrate: a point of a real vector space of fixed size.
+///
+/// Besides `axpy`, the in-place passes [`rk4_in_place`] makes over the state: each writes
+/// its outputs component by component with the same floating-point operations, in the same
+/// order, as the by-value `axpy` chain of the classical formula, so the results are the same
+/// to the last bit; they only avoid the copies.
 pub trait State: Copy + core::fmt::Debug {
     /// `self + a * d`.
     fn axpy(&self, a: f64, d: &Self) -> Self;
+    /// RK4's first pass: `y = self + a k` (the next stage's point) and
+    /// `acc = self + b k` (the first term of the weighted sum).
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self);
+    /// RK4's middle passes: `y = self + a k` and `acc = acc + b k`.
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self);
+    /// RK4's last pass: `acc = acc + b k`.
+    fn accumulate(acc: &mut Self, b: f64, k: &Self);
     /// Index of the first non-finite component, if any.
     fn first_non_finite(&self) -> Option<usize>;
+    /// Whether every component is finite: `first_non_finite(..).is_none()` without a
+    /// branch per component (the fast path of the divergence checks).
+    fn all_finite(&self) -> bool;
 }
 
 impl State for f64 {
@@ -16,9 +31,34 @@ impl State for f64 {
     fn axpy(&self, a: f64, d: &Self) -> Self {
         self + a * d
     }
+    #[inline]
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        *y = self + a * k;
+        *acc = self + b * k;
+    }
+    #[inline]
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        *y = self + a * k;
+        *acc += b * k;
+    }
+    #[inline]
+    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
+        *acc += b * k;
+    }
     fn first_non_finite(&self) -> Option<usize> {
         (!self.is_finite()).then_some(0)
     }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+/// Whether every value of `x` is finite, with one comparison per value folded by `&`
+/// (no early exit: the loop vectorises).
+#[inline]
+pub fn all_finite<T: Real>(x: &[T]) -> bool {
+    x.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
@@ -29,16 +69,55 @@ impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
         out.zip_apply(d, |o, di| *o += a * di);
         out
     }
+    #[inline]
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        let (a, b) = (T::of(a), T::of(b));
+        let outs = y.as_mut_slice().iter_mut().zip(acc.as_mut_slice());
+        for ((yi, ci), (&xi, &ki)) in outs.zip(self.as_slice().iter().zip(k.as_slice())) {
+            *yi = xi + a * ki;
+            *ci = xi + b * ki;
+        }
+    }
+    #[inline]
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        let (a, b) = (T::of(a), T::of(b));
+        let outs = y.as_mut_slice().iter_mut().zip(acc.as_mut_slice());
+        for ((yi, ci), (&xi, &ki)) in outs.zip(self.as_slice().iter().zip(k.as_slice())) {
+            *yi = xi + a * ki;
+            *ci += b * ki;
+        }
+    }
+    #[inline]
+    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
+        let b = T::of(b);
+        for (ci, &ki) in acc.as_mut_slice().iter_mut().zip(k.as_slice()) {
+            *ci += b * ki;
+        }
+    }
     fn first_non_finite(&self) -> Option<usize> {
         self.iter().position(|x| !x.to_f64().is_finite())
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        all_finite(self.as_slice())
     }
 }
 
 impl State for () {
     #[inline]
     fn axpy(&self, _: f64, _: &Self) -> Self {}
+    #[inline]
+    fn split(&self, _: &Self, _: f64, _: f64, _: &mut Self, _: &mut Self) {}
+    #[inline]
+    fn advance(&self, _: &Self, _: f64, _: f64, _: &mut Self, _: &mut Self) {}
+    #[inline]
+    fn accumulate(_: &mut Self, _: f64, _: &Self) {}
     fn first_non_finite(&self) -> Option<usize> {
         None
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        true
     }
 }
 
@@ -47,10 +126,29 @@ impl<A: State, B: State> State for (A, B) {
     fn axpy(&self, a: f64, d: &Self) -> Self {
         (self.0.axpy(a, &d.0), self.1.axpy(a, &d.1))
     }
+    #[inline]
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.0.split(&k.0, a, b, &mut y.0, &mut acc.0);
+        self.1.split(&k.1, a, b, &mut y.1, &mut acc.1);
+    }
+    #[inline]
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.0.advance(&k.0, a, b, &mut y.0, &mut acc.0);
+        self.1.advance(&k.1, a, b, &mut y.1, &mut acc.1);
+    }
+    #[inline]
+    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
+        A::accumulate(&mut acc.0, b, &k.0);
+        B::accumulate(&mut acc.1, b, &k.1);
+    }
     fn first_non_finite(&self) -> Option<usize> {
         self.0
             .first_non_finite()
             .or_else(|| self.1.first_non_finite())
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.0.all_finite() & self.1.all_finite()
     }
 }
 
@@ -66,15 +164,44 @@ pub fn rk4<S: State>(x: &S, h: f64, mut f: impl FnMut(f64, &S) -> S) -> S {
 /// anyway to log and measure the sample).
 #[inline]
 pub fn rk4_with_k1<S: State>(x: &S, h: f64, k1: S, mut f: impl FnMut(f64, &S) -> S) -> S {
+    let (mut k, mut y, mut out) = (k1, *x, *x);
+    rk4_in_place(x, h, &mut k, &mut y, &mut out, |c, y, k| *k = f(c, y));
+    out
+}
+
+/// One classical RK4 step in place:
+///
+/// ```text
+/// k1 = f(0, x)           (given in `k`)
+/// k2 = f(h/2, x + h/2 k1)
+/// k3 = f(h/2, x + h/2 k2)
+/// k4 = f(h, x + h k3)
+/// x(t + h) = x + h/6 k1 + 2h/6 k2 + 2h/6 k3 + h/6 k4      (written to `out`)
+/// ```
+///
+/// `f(c, y, k)` writes the rate at the stage point `y` into `k`; `k` and `y` are
+/// scratch. The stage points and the sum are formed in four passes over the state with
+/// the operations of `x.axpy(h/6, k1).axpy(2h/6, k2).axpy(2h/6, k3).axpy(h/6, k4)` in
+/// that order, so the result is that of [`rk4_with_k1`] to the bit.
+#[inline]
+pub fn rk4_in_place<S: State>(
+    x: &S,
+    h: f64,
+    k: &mut S,
+    y: &mut S,
+    out: &mut S,
+    mut f: impl FnMut(f64, &S, &mut S),
+) {
     let half = 0.5 * h;
-    let k2 = f(half, &x.axpy(half, &k1));
-    let k3 = f(half, &x.axpy(half, &k2));
-    let k4 = f(h, &x.axpy(h, &k3));
     let sixth = h / 6.0;
-    x.axpy(sixth, &k1)
-        .axpy(2.0 * sixth, &k2)
-        .axpy(2.0 * sixth, &k3)
-        .axpy(sixth, &k4)
+    let third = 2.0 * sixth;
+    x.split(k, half, sixth, y, out);
+    f(half, y, k);
+    x.advance(k, half, third, y, out);
+    f(half, y, k);
+    x.advance(k, h, third, y, out);
+    f(h, y, k);
+    S::accumulate(out, sixth, k);
 }
 
 #[cfg(test)]

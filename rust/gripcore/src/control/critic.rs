@@ -18,6 +18,7 @@
 //! input with its own weights `w0` beside `phi(h)`: `f_hat = W^T phi + w0 bias`,
 //! `w0' = Gamma bias s - kappa Gamma w0`).
 
+use super::design::Design;
 use super::observer::LugreObserver;
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::integrate::State;
@@ -141,8 +142,8 @@ pub struct CriticParams<T: Real = f64> {
     pub gamma: T,
     /// Critic gain `P` (diagonal).
     pub p: Vec6<T>,
-    /// Design matrix `B`.
-    pub b: DesignMatrix<T>,
+    /// Design matrix `B` (with its selection, when it only selects inputs).
+    pub b: Design<T>,
     /// Robust gain `K` (diagonal).
     pub k: Vec6<T>,
     /// Boundary layer `eps` of the robust term, m/s (E6; 0 is the printed law).
@@ -172,7 +173,7 @@ impl<T: Real> CriticParams<T> {
         CriticParams {
             gamma: c(self.gamma),
             p: recast(&self.p),
-            b: self.b.map(c),
+            b: self.b.cast(),
             k: recast(&self.k),
             eps: c(self.eps),
             kappa: c(self.kappa),
@@ -210,6 +211,33 @@ impl<T: Real> State for CriticState<T> {
             rho: self.rho.axpy(a, &d.rho),
             z_hat: self.z_hat.axpy(a, &d.z_hat),
         }
+    }
+    #[inline]
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.w.split(&k.w, a, b, &mut y.w, &mut acc.w);
+        self.w0.split(&k.w0, a, b, &mut y.w0, &mut acc.w0);
+        self.rho.split(&k.rho, a, b, &mut y.rho, &mut acc.rho);
+        self.z_hat
+            .split(&k.z_hat, a, b, &mut y.z_hat, &mut acc.z_hat);
+    }
+    #[inline]
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.w.advance(&k.w, a, b, &mut y.w, &mut acc.w);
+        self.w0.advance(&k.w0, a, b, &mut y.w0, &mut acc.w0);
+        self.rho.advance(&k.rho, a, b, &mut y.rho, &mut acc.rho);
+        self.z_hat
+            .advance(&k.z_hat, a, b, &mut y.z_hat, &mut acc.z_hat);
+    }
+    #[inline]
+    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
+        Weights::accumulate(&mut acc.w, b, &k.w);
+        Vec6::accumulate(&mut acc.w0, b, &k.w0);
+        Vec6::accumulate(&mut acc.rho, b, &k.rho);
+        Vec6::accumulate(&mut acc.z_hat, b, &k.z_hat);
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.w.all_finite() & self.w0.all_finite() & self.rho.all_finite() & self.z_hat.all_finite()
     }
     fn first_non_finite(&self) -> Option<usize> {
         // Report the axis: the column of W, or the index of rho / z_hat.
@@ -290,6 +318,20 @@ impl<T: Real> Controller<T> for Critic<T> {
         truth: &Truth<T>,
         sp: &Setpoint<T>,
     ) -> (Command<T>, CriticState<T>) {
+        let mut rate = *x;
+        let cmd = self.evaluate_into(x, m, truth, sp, &mut rate);
+        (cmd, rate)
+    }
+
+    #[inline(always)]
+    fn evaluate_into(
+        &self,
+        x: &CriticState<T>,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        sp: &Setpoint<T>,
+        rate: &mut CriticState<T>,
+    ) -> Command<T> {
         let cp = &self.params;
         let err = self.gains.errors(m, sp);
         let z_hat = match cp.z_source {
@@ -310,7 +352,7 @@ impl<T: Real> Controller<T> for Critic<T> {
         let sq = cp.squash;
         // sigma'(hbar), or sigma'(r) (E11)
         let slope = match cp.slope_of {
-            SlopeOf::Hbar => (cp.b * h).map(|x| sq.slope(x)),
+            SlopeOf::Hbar => cp.b.apply(&h).map(|x| sq.slope(x)),
             SlopeOf::R => err.r.map(|x| sq.slope(x)),
         };
         // R (3.20)
@@ -324,11 +366,16 @@ impl<T: Real> Controller<T> for Critic<T> {
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
         // tau (3.24)
         let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat);
-        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W.
-        let mut w_dot = phi * s.transpose();
+        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W, column by column.
         let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
-        w_dot.zip_apply(&x.w, |wd, w| *wd = gamma * *wd - leak * w);
-        let w0_dot = if cp.bias != T::zero() {
+        let columns = rate.w.as_mut_slice().chunks_exact_mut(INPUTS);
+        let given = x.w.as_slice().chunks_exact(INPUTS).zip(s.as_slice());
+        for (wd_col, (w_col, &sj)) in columns.zip(given) {
+            for ((wd, &w), &p) in wd_col.iter_mut().zip(w_col).zip(phi.as_slice()) {
+                *wd = gamma * (p * sj) - leak * w;
+            }
+        }
+        rate.w0 = if cp.bias != T::zero() {
             s * (gamma * cp.bias) - x.w0 * leak
         } else {
             Vec6::zeros()
@@ -342,19 +389,12 @@ impl<T: Real> Controller<T> for Critic<T> {
         if cp.rho_leak != T::zero() {
             rho_dot -= x.rho * cp.rho_leak; // E10
         }
-        let z_hat_dot = match cp.z_source {
+        rate.rho = rho_dot;
+        rate.z_hat = match cp.z_source {
             ZSource::Observer => cp.observer.rate(&m.v, &x.z_hat),
             _ => Vec6::zeros(),
         };
-        (
-            cmd,
-            CriticState {
-                w: w_dot,
-                w0: w0_dot,
-                rho: rho_dot,
-                z_hat: z_hat_dot,
-            },
-        )
+        cmd
     }
 
     fn weights_norm(&self, x: &CriticState<T>) -> f64 {

@@ -8,6 +8,7 @@
 
 pub mod clocked;
 pub mod critic;
+pub mod design;
 pub mod exact;
 pub mod force;
 pub mod law;
@@ -44,6 +45,22 @@ pub trait Controller<T: Real = f64> {
         truth: &Truth<T>,
         s: &Setpoint<T>,
     ) -> (Command<T>, Self::State);
+
+    /// [`evaluate`](Controller::evaluate) with the state's derivative written into `rate`
+    /// instead of returned (RK4 keeps its stages in place): the same numbers.
+    #[inline]
+    fn evaluate_into(
+        &self,
+        x: &Self::State,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        s: &Setpoint<T>,
+        rate: &mut Self::State,
+    ) -> Command<T> {
+        let (cmd, r) = self.evaluate(x, m, truth, s);
+        *rate = r;
+        cmd
+    }
 
     /// Frobenius norm of the NN weights, for controllers that learn (else 0).
     fn weights_norm(&self, _x: &Self::State) -> f64 {

@@ -17,8 +17,11 @@ impl Contact {
     #[inline]
     pub fn force(&self, q: &Vector6) -> Vector6 {
         let mut lambda = Vector6::zeros();
-        let inputs = q.iter().zip(self.ks.iter().zip(self.points.iter()));
-        for (l, (&qi, (&ks, &qs))) in lambda.iter_mut().zip(inputs) {
+        let inputs = q
+            .as_slice()
+            .iter()
+            .zip(self.ks.as_slice().iter().zip(self.points.as_slice()));
+        for (l, (&qi, (&ks, &qs))) in lambda.as_mut_slice().iter_mut().zip(inputs) {
             *l = if qi > qs { ks * (qi - qs) } else { 0.0 };
         }
         lambda
@@ -28,10 +31,11 @@ impl Contact {
     #[inline]
     pub fn touching(&self, q: &Vector6) -> [bool; crate::AXES] {
         let mut on = [false; crate::AXES];
-        for (o, (&qi, (&ks, &qs))) in on
-            .iter_mut()
-            .zip(q.iter().zip(self.ks.iter().zip(self.points.iter())))
-        {
+        let inputs = q
+            .as_slice()
+            .iter()
+            .zip(self.ks.as_slice().iter().zip(self.points.as_slice()));
+        for (o, (&qi, (&ks, &qs))) in on.iter_mut().zip(inputs) {
             *o = ks > 0.0 && qi > qs;
         }
         on
@@ -44,12 +48,13 @@ impl Contact {
     #[inline]
     pub fn force_on_side(&self, q: &Vector6, touching: &[bool; crate::AXES]) -> (Vector6, Vector6) {
         let (mut lambda, mut sensed) = (Vector6::zeros(), Vector6::zeros());
-        let inputs = touching
-            .iter()
-            .zip(q.iter().zip(self.ks.iter().zip(self.points.iter())));
-        for ((l, s), (&on, (&qi, (&ks, &qs)))) in
-            lambda.iter_mut().zip(sensed.iter_mut()).zip(inputs)
-        {
+        let inputs = touching.iter().zip(
+            q.as_slice()
+                .iter()
+                .zip(self.ks.as_slice().iter().zip(self.points.as_slice())),
+        );
+        let outputs = lambda.as_mut_slice().iter_mut().zip(sensed.as_mut_slice());
+        for ((l, s), (&on, (&qi, (&ks, &qs)))) in outputs.zip(inputs) {
             if on {
                 *l = ks * (qi - qs);
                 *s = l.max(f64::MIN_POSITIVE);

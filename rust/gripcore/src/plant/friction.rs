@@ -145,8 +145,9 @@ impl Friction {
         let mut force = Vector6::zeros();
         let mut z_dot = Vector6::zeros();
         if let Friction::Lugre { axes, sign } = self {
-            let outputs = force.iter_mut().zip(z_dot.iter_mut());
-            let inputs = axes.iter().zip(v.iter().zip(z.iter()));
+            // Slices, not nalgebra's iterators: the loop over the axes compiles flat.
+            let outputs = force.as_mut_slice().iter_mut().zip(z_dot.as_mut_slice());
+            let inputs = axes.iter().zip(v.as_slice().iter().zip(z.as_slice()));
             for ((f, zd), (p, (&vi, &zi))) in outputs.zip(inputs) {
                 (*f, *zd) = p.eval(vi, zi, *sign);
             }

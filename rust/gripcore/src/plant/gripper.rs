@@ -37,11 +37,33 @@ impl State for PlantState {
             z: self.z.axpy(a, &d.z),
         }
     }
+    #[inline]
+    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.q.split(&k.q, a, b, &mut y.q, &mut acc.q);
+        self.v.split(&k.v, a, b, &mut y.v, &mut acc.v);
+        self.z.split(&k.z, a, b, &mut y.z, &mut acc.z);
+    }
+    #[inline]
+    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
+        self.q.advance(&k.q, a, b, &mut y.q, &mut acc.q);
+        self.v.advance(&k.v, a, b, &mut y.v, &mut acc.v);
+        self.z.advance(&k.z, a, b, &mut y.z, &mut acc.z);
+    }
+    #[inline]
+    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
+        Vector6::accumulate(&mut acc.q, b, &k.q);
+        Vector6::accumulate(&mut acc.v, b, &k.v);
+        Vector6::accumulate(&mut acc.z, b, &k.z);
+    }
     fn first_non_finite(&self) -> Option<usize> {
         self.q
             .first_non_finite()
             .or(self.v.first_non_finite())
             .or(self.z.first_non_finite())
+    }
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.q.all_finite() & self.v.all_finite() & self.z.all_finite()
     }
 }
 
@@ -80,6 +102,22 @@ impl Gripper {
             friction,
             z_dot,
         }
+    }
+
+    /// State derivative (3.6) written into `out`: `q' = v`, `M v' = tau - F - lambda - tau_d`,
+    /// `z'` from LuGre.
+    #[inline]
+    pub fn derivative_into(
+        &self,
+        x: &PlantState,
+        e: &PlantEval,
+        tau: &Vector6,
+        tau_d: &Vector6,
+        out: &mut PlantState,
+    ) {
+        out.q = x.v;
+        out.v = (tau - e.friction - e.lambda - tau_d).component_mul(&self.inv_mass);
+        out.z = e.z_dot;
     }
 
     /// State derivative (3.6): `q' = v`, `M v' = tau - F - lambda - tau_d`, `z'` from LuGre.

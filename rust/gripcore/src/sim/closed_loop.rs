@@ -9,7 +9,7 @@
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
 use super::disturbance::{Draw, Environment};
-use super::divergence::{sample_divergence, weights_overflow};
+use super::divergence::{sample_divergence, weights_overflow, within};
 use super::log::Record;
 use super::params::{Params, SimParams};
 use super::reference::Reference;
@@ -17,7 +17,7 @@ use super::switches::{Modes, Switches};
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
-use crate::integrate::{rk4_with_k1, State};
+use crate::integrate::{rk4_in_place, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
@@ -121,9 +121,13 @@ impl<C: Controller> ClosedLoop<C> {
 
     #[inline(always)]
     fn sense(&self, t: f64, x: &PlantState, draw: &Draw, modes: &Modes) -> Sensed {
-        let mut plant = self.plant.eval(x);
+        let (friction, z_dot) = self.plant.friction.eval(&x.v, &x.z);
         let (lambda, sensed) = self.plant.contact.force_on_side(&x.q, &modes.touching);
-        plant.lambda = lambda;
+        let plant = PlantEval {
+            lambda,
+            friction,
+            z_dot,
+        };
         let measurement = Measurement {
             q: x.q + draw.position,
             v: x.v + draw.velocity,
@@ -145,16 +149,27 @@ impl<C: Controller> ClosedLoop<C> {
         }
     }
 
-    /// Joined right-hand side (continuous mode), on the frozen sides if given.
+    /// Joined right-hand side (continuous mode), on the frozen sides if given, written
+    /// into `out`.
     #[inline(always)]
-    fn joined_rate(&self, t: f64, x: &Joined<C>, draw: &Draw, frozen: Option<&Modes>) -> Joined<C> {
+    fn joined_rate(
+        &self,
+        t: f64,
+        x: &Joined<C>,
+        draw: &Draw,
+        frozen: Option<&Modes>,
+        out: &mut Joined<C>,
+    ) {
         let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &x.0.q));
         let s = self.sense(t, &x.0, draw, &modes);
-        let (cmd, xc_dot) =
-            self.controller
-                .controller
-                .evaluate(&x.1, &s.measurement, &s.truth, &s.setpoint);
-        (self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw), xc_dot)
+        let cmd = self.controller.controller.evaluate_into(
+            &x.1,
+            &s.measurement,
+            &s.truth,
+            &s.setpoint,
+            &mut out.1,
+        );
+        self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut out.0);
     }
 
     /// One RK4 step of the joined state on frozen sides.
@@ -167,9 +182,15 @@ impl<C: Controller> ClosedLoop<C> {
         draw: &Draw,
         modes: &Modes,
     ) -> Joined<C> {
-        crate::integrate::rk4(x, h, |c, y| self.joined_rate(t + c, y, draw, Some(modes)))
+        let (mut k, mut y, mut out) = (*x, *x, *x);
+        self.joined_rate(t, x, draw, Some(modes), &mut k);
+        rk4_in_place(x, h, &mut k, &mut y, &mut out, |c, y, k| {
+            self.joined_rate(t + c, y, draw, Some(modes), k)
+        });
+        out
     }
 
+    /// The plant's rate (3.6) under `tau` and the disturbance at `t`, into `out`.
     #[inline(always)]
     fn plant_rate(
         &self,
@@ -178,8 +199,10 @@ impl<C: Controller> ClosedLoop<C> {
         e: &PlantEval,
         tau: &Vector6,
         draw: &Draw,
-    ) -> PlantState {
-        self.plant.derivative(x, e, tau, &self.env.tau_d(t, draw))
+        out: &mut PlantState,
+    ) {
+        self.plant
+            .derivative_into(x, e, tau, &self.env.tau_d(t, draw), out);
     }
 
     /// The true `f(h)` (3.13) at a state, for the log and `rms_nn_error`.
@@ -203,21 +226,24 @@ impl<C: Controller> ClosedLoop<C> {
         let s = self.sense(t, &x, draw, &modes);
         let cmd = match self.sim.is_sampled() {
             false => {
-                let xc = self.controller.state;
-                let (cmd, xc_dot) =
-                    self.controller
-                        .controller
-                        .evaluate(&xc, &s.measurement, &s.truth, &s.setpoint);
-                let k1 = (self.plant_rate(t, &x, &s.plant, &cmd.tau, draw), xc_dot);
+                let x = (x, self.controller.state);
+                let (mut k, mut y, mut next) = (x, x, x);
+                let cmd = self.controller.controller.evaluate_into(
+                    &x.1,
+                    &s.measurement,
+                    &s.truth,
+                    &s.setpoint,
+                    &mut k.1,
+                );
+                self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut k.0);
                 let frozen = locate.then_some(&modes);
-                let next = rk4_with_k1(&(x, xc), h, k1, |c, y| {
-                    self.joined_rate(t + c, y, draw, frozen)
+                rk4_in_place(&x, h, &mut k, &mut y, &mut next, |c, y, k| {
+                    self.joined_rate(t + c, y, draw, frozen, k)
                 });
-                let (next, modes) = if locate {
-                    self.meet_switches(t, h, (x, xc), next, draw, modes)
-                } else {
-                    (next, modes)
-                };
+                let mut modes = modes;
+                if locate {
+                    self.meet_switches(t, h, &x, &mut next, draw, &mut modes);
+                }
                 (self.plant_state, self.controller.state) = next;
                 self.modes = modes;
                 cmd
@@ -232,14 +258,15 @@ impl<C: Controller> ClosedLoop<C> {
                     .update_with_truth(&s.measurement, &s.truth, &s.setpoint);
                 self.controller.period = period;
                 let hs = h / f64::from(self.sim.substeps);
-                let mut y = x;
-                let mut k1 = self.plant_rate(t, &x, &s.plant, &cmd.tau, draw);
+                let (mut y, mut k, mut stage) = (x, x, x);
+                self.plant_rate(t, &x, &s.plant, &cmd.tau, draw, &mut k);
                 for j in 0..self.sim.substeps {
                     let t0 = t + f64::from(j) * hs;
-                    y = rk4_with_k1(&y, hs, k1, |c, y| {
-                        self.plant_rate(t0 + c, y, &self.plant.eval(y), &cmd.tau, draw)
+                    let from = y;
+                    rk4_in_place(&from, hs, &mut k, &mut stage, &mut y, |c, y, k| {
+                        self.plant_rate(t0 + c, y, &self.plant.eval(y), &cmd.tau, draw, k)
                     });
-                    k1 = self.plant_rate(t0 + hs, &y, &self.plant.eval(&y), &cmd.tau, draw);
+                    self.plant_rate(t0 + hs, &y, &self.plant.eval(&y), &cmd.tau, draw, &mut k);
                 }
                 self.plant_state = y;
                 cmd
@@ -264,6 +291,14 @@ impl<C: Controller> ClosedLoop<C> {
 
     fn check(&self, t: f64) -> Option<Divergence> {
         let x = &self.plant_state;
+        // The fast path: one branch-free pass; only a failing state is searched.
+        let fine = within(&x.q, POSITION_BOUND)
+            & within(&x.v, f64::MAX)
+            & within(&x.z, f64::MAX)
+            & self.controller.state.all_finite();
+        if fine && weights_overflow(&self.controller).is_none() {
+            return None;
+        }
         let bad = |v: &Vector6, bound: f64| v.iter().position(|a| a.is_nan() || a.abs() > bound);
         let found = bad(&x.q, POSITION_BOUND)
             .map(|i| (i, Quantity::Position))

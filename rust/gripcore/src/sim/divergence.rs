@@ -5,6 +5,7 @@ use super::log::Record;
 use crate::control::sampled::SampledController;
 use crate::control::Controller;
 use crate::error::{Divergence, Quantity, Reason};
+use crate::integrate::State;
 use crate::Vector6;
 
 /// The first non-finite value of a sample, as a divergence at its time: the command and
@@ -13,6 +14,19 @@ use crate::Vector6;
 /// divergence. `f(h)` is checked only where the plant's model is known (a plant behind
 /// the `Plant` trait may not give its friction; then `f(h)` is NaN by design).
 pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Divergence> {
+    // The fast path: every value finite (one branch-free pass); only a failing sample is
+    // searched for its first non-finite value.
+    let c = &r.command;
+    let commands = [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat];
+    let finite = commands.iter().fold(true, |ok, v| ok & v.all_finite())
+        & (!model_known | r.f_true.all_finite())
+        & r.weights_norm.is_finite()
+        & r.force.all_finite()
+        & r.q_des.all_finite()
+        & r.v_des.all_finite();
+    if finite {
+        return None;
+    }
     let bad = |v: &Vector6| v.iter().position(|a| !a.is_finite());
     let c = &r.command;
     let found = bad(&c.tau)
@@ -36,6 +50,15 @@ pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Diverge
         quantity,
         reason: Reason::NotFinite,
     })
+}
+
+/// Whether every value of `v` lies within `bound`: `|a| <= bound` is false for NaN, so
+/// this is "no `a` with `a.is_nan() || a.abs() > bound`" without a branch per value.
+#[inline]
+pub(super) fn within(v: &Vector6, bound: f64) -> bool {
+    v.as_slice()
+        .iter()
+        .fold(true, |ok, a| ok & (libm::fabs(*a) <= bound))
 }
 
 /// Finite weights whose norm overflows are a divergence of the controller's state too.

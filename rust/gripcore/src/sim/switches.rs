@@ -70,18 +70,31 @@ fn locate(
 }
 
 impl<C: Controller> ClosedLoop<C> {
+    /// Whether the step from `t` of length `h` that ends at `full` on the sides `modes`
+    /// crosses a switch: a contact side that differs at its end, or the path's end inside it.
+    #[inline]
+    fn crosses(&self, t: f64, h: f64, full: &Joined<C>, modes: &Modes) -> bool {
+        let path_ends = modes.moving && self.reference.duration < t + h;
+        path_ends || self.plant.contact.touching(&full.0.q) != modes.touching
+    }
+
     /// Meet the switches inside the step `x -> full` of length `h` from `t` (taken on the
     /// sides `modes`): while the step ends on another side of a switch, locate the first
-    /// crossing, step to it, flip that side and take the rest of the step.
+    /// crossing, step to it, flip that side and take the rest of the step. `full` and
+    /// `modes` are updated in place (untouched, and nothing copied, when no switch is met).
     pub(super) fn meet_switches(
         &self,
-        mut t: f64,
-        mut h: f64,
-        mut x: Joined<C>,
-        mut full: Joined<C>,
+        t: f64,
+        h: f64,
+        x: &Joined<C>,
+        full: &mut Joined<C>,
         draw: &Draw,
-        mut modes: Modes,
-    ) -> (Joined<C>, Modes) {
+        modes: &mut Modes,
+    ) {
+        if !self.crosses(t, h, full, modes) {
+            return;
+        }
+        let (mut t, mut h, mut x) = (t, h, *x);
         let contact = self.plant.contact;
         for _ in 0..MAX_SWITCHES_PER_STEP {
             let end = contact.touching(&full.0.q);
@@ -106,7 +119,7 @@ impl<C: Controller> ClosedLoop<C> {
                     continue;
                 };
                 let g = |tau: f64| {
-                    self.frozen_step(t, tau, &x, draw, &modes)
+                    self.frozen_step(t, tau, &x, draw, modes)
                         .0
                         .q
                         .get(i)
@@ -121,7 +134,7 @@ impl<C: Controller> ClosedLoop<C> {
             }
             let first = at.iter().copied().fold(path_at, f64::min).min(h);
             if first > 0.0 {
-                x = self.frozen_step(t, first, &x, draw, &modes);
+                x = self.frozen_step(t, first, &x, draw, modes);
             }
             (t, h) = (t + first, h - first);
             // Flip every side that switches here.
@@ -132,8 +145,7 @@ impl<C: Controller> ClosedLoop<C> {
                     *side = is;
                 }
             }
-            full = self.frozen_step(t, h, &x, draw, &modes);
+            *full = self.frozen_step(t, h, &x, draw, modes);
         }
-        (full, modes)
     }
 }
