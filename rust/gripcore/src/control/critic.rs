@@ -19,6 +19,7 @@
 //! `w0' = Gamma bias s - kappa Gamma w0`).
 
 use super::design::Design;
+use super::nn::estimate_and_rate;
 use super::observer::LugreObserver;
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::integrate::State;
@@ -345,10 +346,6 @@ impl<T: Real> Controller<T> for Critic<T> {
         h.fixed_rows_mut::<6>(12).copy_from(&err.e_dot);
         h.fixed_rows_mut::<6>(18).copy_from(&z_hat);
         let phi = cp.basis.apply(&h);
-        let mut f_hat = x.w.tr_mul(&phi); // (3.21)
-        if cp.bias != T::zero() {
-            f_hat += x.w0 * cp.bias;
-        }
         let sq = cp.squash;
         // sigma'(hbar), or sigma'(r) (E11)
         let slope = match cp.slope_of {
@@ -364,17 +361,14 @@ impl<T: Real> Controller<T> for Critic<T> {
         let s = critic_term + err.r;
         let robust = self.robust(&s); // (3.28)
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
+        // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, one pass.
+        let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
+        let mut f_hat = estimate_and_rate(&x.w, &phi, &s, gamma, leak, &mut rate.w);
+        if cp.bias != T::zero() {
+            f_hat += x.w0 * cp.bias;
+        }
         // tau (3.24)
         let cmd = Command::from_parts(self.gains.pd(&err.r), -f_hat, robust, force, f_hat);
-        // (3.26): W' = Gamma phi s^T - kappa Gamma W, in one pass over W, column by column.
-        let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
-        let columns = rate.w.as_mut_slice().chunks_exact_mut(INPUTS);
-        let given = x.w.as_slice().chunks_exact(INPUTS).zip(s.as_slice());
-        for (wd_col, (w_col, &sj)) in columns.zip(given) {
-            for ((wd, &w), &p) in wd_col.iter_mut().zip(w_col).zip(phi.as_slice()) {
-                *wd = gamma * (p * sj) - leak * w;
-            }
-        }
         rate.w0 = if cp.bias != T::zero() {
             s * (gamma * cp.bias) - x.w0 * leak
         } else {

@@ -12,6 +12,7 @@ pub mod design;
 pub mod exact;
 pub mod force;
 pub mod law;
+pub mod nn;
 pub mod observer;
 pub mod pd;
 pub mod pid;

@@ -90,10 +90,22 @@ impl LugreAxis {
     /// as printed, `F = -(sigma0 - sigma1 |v| / g) z + (sigma1 + fv) v` (3.2).
     #[inline]
     pub fn eval(&self, v: f64, z: f64, sign: FrictionSign) -> (f64, f64) {
-        // |v| / g(v) with one division: g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0.
+        self.eval_at_rate(v, z, self.rate(v), sign)
+    }
+
+    /// The bristles' relaxation rate `|v| / g(v)` of (3.2), 1/s, with one division:
+    /// `g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3).
+    #[inline]
+    pub fn rate(&self, v: f64) -> f64 {
         let x = v / self.vs;
-        let rate = libm::fabs(v) * self.sigma0
-            / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x));
+        libm::fabs(v) * self.sigma0
+            / (self.fc + (self.fs - self.fc) * nalgebra::ComplexField::exp(-x * x))
+    }
+
+    /// [`eval`](Self::eval) given the relaxation [`rate`](Self::rate) `|v| / g(v)`:
+    /// `z' = v - rate z` (3.2) and the force.
+    #[inline]
+    pub fn eval_at_rate(&self, v: f64, z: f64, rate: f64, sign: FrictionSign) -> (f64, f64) {
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
@@ -145,11 +157,16 @@ impl Friction {
         let mut force = Vector6::zeros();
         let mut z_dot = Vector6::zeros();
         if let Friction::Lugre { axes, sign } = self {
-            // Slices, not nalgebra's iterators: the loop over the axes compiles flat.
+            // Slices, not nalgebra's iterators, and the six exponentials in a loop of their
+            // own: the loops over the axes compile flat, nothing live across the calls.
+            let mut rates = [0.0; crate::AXES];
+            for ((r, p), &vi) in rates.iter_mut().zip(axes).zip(v.as_slice()) {
+                *r = p.rate(vi);
+            }
             let outputs = force.as_mut_slice().iter_mut().zip(z_dot.as_mut_slice());
             let inputs = axes.iter().zip(v.as_slice().iter().zip(z.as_slice()));
-            for ((f, zd), (p, (&vi, &zi))) in outputs.zip(inputs) {
-                (*f, *zd) = p.eval(vi, zi, *sign);
+            for (((f, zd), (p, (&vi, &zi))), &r) in outputs.zip(inputs).zip(&rates) {
+                (*f, *zd) = p.eval_at_rate(vi, zi, r, *sign);
             }
         }
         (force, z_dot)
