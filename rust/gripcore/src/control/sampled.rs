@@ -47,8 +47,12 @@ impl<C: Controller<T>, T: Real> SampledController<C, T> {
         truth: &Truth<T>,
         s: &Setpoint<T>,
     ) -> Command<T> {
-        let (cmd, rate) = self.controller.evaluate(&self.state, m, truth, s);
-        self.state = self.state.axpy(self.period, &rate);
+        // Forward Euler, x += period x', in place: the operations of `x.axpy(period, &x')`.
+        let mut rate = self.state;
+        let cmd = self
+            .controller
+            .evaluate_into(&self.state, m, truth, s, &mut rate);
+        C::State::accumulate(&mut self.state, self.period, &rate);
         cmd
     }
 

@@ -218,6 +218,7 @@ impl<C: Controller> ClosedLoop<C> {
 
     /// Advance one step (or control period) from time `t`; returns the command applied at
     /// its start, with the sensed instant, so the caller can log and measure it.
+    #[inline(always)] // one caller; returns the sample's parts without a copy
     fn advance(&mut self, k: u64, t: f64, draw: &Draw) -> (Command, Sensed) {
         let x = self.plant_state;
         let h = self.sim.step_length(k);
