@@ -236,6 +236,39 @@ mod tests {
         }
     }
 
+    /// The in-place step is the by-value formula to the bit: the stage points
+    /// `x + h/2 k1`, `x + h/2 k2`, `x + h k3` and the chain
+    /// `x.axpy(h/6, k1).axpy(2h/6, k2).axpy(2h/6, k3).axpy(h/6, k4)`.
+    #[test]
+    fn in_place_step_is_the_axpy_chain_bit_for_bit() {
+        type S = (Vector2<f64>, nalgebra::SMatrix<f64, 3, 2>);
+        let f = |c: f64, y: &S| -> S {
+            let a = Vector2::new(libm::sin(y.0[1] + c), -y.0[0] * y.1[(2, 1)]);
+            (a, y.1.map(|w| libm::cos(w) * 0.3 - w * y.0[0]))
+        };
+        let x: S = (
+            Vector2::new(0.3, -1.7),
+            nalgebra::SMatrix::from_fn(|i, j| 0.1 * i as f64 - 0.7 * j as f64 + 0.05),
+        );
+        let h = 0.013;
+        let (half, sixth) = (0.5 * h, h / 6.0);
+        let k1 = f(0.0, &x);
+        let k2 = f(half, &x.axpy(half, &k1));
+        let k3 = f(half, &x.axpy(half, &k2));
+        let k4 = f(h, &x.axpy(h, &k3));
+        let want = x
+            .axpy(sixth, &k1)
+            .axpy(2.0 * sixth, &k2)
+            .axpy(2.0 * sixth, &k3)
+            .axpy(sixth, &k4);
+        let got = rk4(&x, h, f);
+        let bits = |s: &S| -> Vec<u64> {
+            s.0.iter().chain(s.1.iter()).map(|v| v.to_bits()).collect()
+        };
+        assert_eq!(bits(&got), bits(&want));
+        assert!(got.all_finite() && got.first_non_finite().is_none());
+    }
+
     #[test]
     fn tuple_state_integrates_both_parts() {
         let x = (1.0_f64, Vector2::new(1.0, 2.0));
