@@ -262,9 +262,8 @@ mod tests {
             .axpy(2.0 * sixth, &k3)
             .axpy(sixth, &k4);
         let got = rk4(&x, h, f);
-        let bits = |s: &S| -> Vec<u64> {
-            s.0.iter().chain(s.1.iter()).map(|v| v.to_bits()).collect()
-        };
+        let bits =
+            |s: &S| -> Vec<u64> { s.0.iter().chain(s.1.iter()).map(|v| v.to_bits()).collect() };
         assert_eq!(bits(&got), bits(&want));
         assert!(got.all_finite() && got.first_non_finite().is_none());
     }

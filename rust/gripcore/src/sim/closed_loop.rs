@@ -261,13 +261,20 @@ impl<C: Controller> ClosedLoop<C> {
                 let hs = h / f64::from(self.sim.substeps);
                 let (mut y, mut k, mut stage) = (x, x, x);
                 self.plant_rate(t, &x, &s.plant, &cmd.tau, draw, &mut k);
+                let rate = |t: f64, y: &PlantState, k: &mut PlantState| {
+                    self.plant_rate(t, y, &self.plant.eval(y), &cmd.tau, draw, k)
+                };
                 for j in 0..self.sim.substeps {
                     let t0 = t + f64::from(j) * hs;
+                    if j > 0 {
+                        // k1 of this substep, at the end of the last one (and at its time).
+                        let last = t + f64::from(j - 1) * hs;
+                        rate(last + hs, &y, &mut k);
+                    }
                     let from = y;
                     rk4_in_place(&from, hs, &mut k, &mut stage, &mut y, |c, y, k| {
-                        self.plant_rate(t0 + c, y, &self.plant.eval(y), &cmd.tau, draw, k)
+                        rate(t0 + c, y, k)
                     });
-                    self.plant_rate(t0 + hs, &y, &self.plant.eval(&y), &cmd.tau, draw, &mut k);
                 }
                 self.plant_state = y;
                 cmd
