@@ -8,9 +8,11 @@
 
 pub mod clocked;
 pub mod critic;
+pub mod design;
 pub mod exact;
 pub mod force;
 pub mod law;
+pub mod nn;
 pub mod observer;
 pub mod pd;
 pub mod pid;
@@ -44,6 +46,22 @@ pub trait Controller<T: Real = f64> {
         truth: &Truth<T>,
         s: &Setpoint<T>,
     ) -> (Command<T>, Self::State);
+
+    /// [`evaluate`](Controller::evaluate) with the state's derivative written into `rate`
+    /// instead of returned (RK4 keeps its stages in place): the same numbers.
+    #[inline]
+    fn evaluate_into(
+        &self,
+        x: &Self::State,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        s: &Setpoint<T>,
+        rate: &mut Self::State,
+    ) -> Command<T> {
+        let (cmd, r) = self.evaluate(x, m, truth, s);
+        *rate = r;
+        cmd
+    }
 
     /// Frobenius norm of the NN weights, for controllers that learn (else 0).
     fn weights_norm(&self, _x: &Self::State) -> f64 {
