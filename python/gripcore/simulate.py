@@ -10,8 +10,9 @@ state stopped being finite.
 from __future__ import annotations
 
 import os
+import sys
 import warnings
-from typing import Any, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping
 
 import numpy as np
 
@@ -19,13 +20,50 @@ from . import _core
 from ._sources import ConfigLike, coerce_config
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, SimulationDiverged, in_context
-from .result import Result
+from .result import QUANTITIES, TAU_PARTS, Result
 
 __all__ = ["ON_ERROR", "ConfigLike", "coerce_config", "run_many", "simulate", "simulate_many"]
 
 
+_CORE_KEYS = frozenset(("t", "weights_norm", "metrics", "divergence", "steps", "warnings",
+                        *QUANTITIES))
+
+
+def _result(out: Mapping[str, Any], cfg: Config) -> Result:
+    """``Result(out, cfg)`` of an output dict of the core, without ``Result``'s checks
+    and copies: the core's arrays are fresh float64 arrays of the right shapes and its
+    metrics fresh floats and arrays, taken as they are (that saves most of a batch's
+    per-run Python time). The same attributes with the same values (a test compares it
+    with ``Result(out, cfg)``); anything else goes through ``Result(out, cfg)``."""
+    if type(out) is not dict or out.keys() != _CORE_KEYS:
+        return Result(out, cfg)
+    res = Result.__new__(Result)
+    res.config = cfg
+    res.t = out["t"]
+    res.q = out["q"]
+    res.q_des = out["q_des"]
+    res.v = out["v"]
+    res.v_des = out["v_des"]
+    res.z = out["z"]
+    res.force = out["force"]
+    res.force_des = out["force_des"]
+    res.tau = out["tau"]
+    res.f_true = out["f_true"]
+    res.f_hat = out["f_hat"]
+    res.tau_parts = {p: out[f"tau_{p}"] for p in TAU_PARTS}
+    res.weights_norm = out["weights_norm"]
+    res.metrics = dict(out["metrics"])
+    div = out["divergence"]
+    res.divergence = None if div is None else {
+        "t": div["t"], "axis": div["axis"], "quantity": div["quantity"],
+        "message": div["message"],
+    }
+    res.warnings = tuple(out["warnings"])
+    return res
+
+
 def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
-    res = Result(out, cfg)
+    res = _result(out, cfg)
     _warn(res, stacklevel + 1)
     if res.divergence is not None:
         raise _diverged(res)
@@ -68,7 +106,7 @@ def simulate(cfg: ConfigLike, plant: Any = None) -> Result:
     cfg = coerce_config(cfg)
     if plant is not None:
         return _finish(_core.simulate_plant(cfg.to_core(), plant, cfg), cfg, stacklevel=2)
-    out = _core.simulate(cfg.to_core())
+    out = _core.simulate(cfg)
     return _finish(out, cfg, stacklevel=2)
 
 
@@ -104,19 +142,86 @@ def _configs(cfgs: Any) -> list[Config]:
     return configs
 
 
-def run_many(configs: list[Config], threads: int | None = None) -> list[Result]:
+def run_many(
+    configs: list[Config],
+    threads: int | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[Result]:
     """Run ``configs`` in the core's parallel batch and give every run's
     :class:`Result`, a diverged one with ``.divergence`` set. Raises nothing for a
     divergence and no warnings: each Result keeps its own in ``.warnings`` (for library
-    code such as sweeps, which must not touch the process's warning filters)."""
-    outs = _core.simulate_many([c.to_core() for c in configs], _threads(threads, len(configs)))
-    return [Result(out, cfg) for out, cfg in zip(outs, configs)]
+    code such as sweeps, which must not touch the process's warning filters).
+    ``progress``, if given, is called from this thread with the number of runs finished
+    so far (increasing, ending at ``len(configs)``)."""
+    threads = _threads(threads, len(configs))
+    # The core reads each Config's sections itself (no to_core() dict per run).
+    if progress is None:
+        outs = _core.simulate_many(configs, threads)
+    else:
+        outs = _core.simulate_many(configs, threads, progress=progress)
+    return [_result(out, cfg) for out, cfg in zip(outs, configs)]
+
+
+PROGRESS_MIN_RUNS = 8
+"""``simulate_many(progress=None)`` offers a bar from this many runs on; tqdm shows it
+only once the batch has run for :data:`PROGRESS_DELAY` seconds."""
+
+PROGRESS_DELAY = 1.0
+"""Seconds a batch runs before its automatic progress bar appears."""
+
+
+def _in_notebook(cls: Any) -> bool:
+    """Whether ``cls`` (``tqdm.auto.tqdm``) is tqdm's notebook bar (a Jupyter kernel)."""
+    try:
+        from tqdm.notebook import tqdm as notebook_tqdm
+    except ImportError:  # pragma: no cover - tqdm.notebook imports without IPython
+        return False
+    return isinstance(cls, type) and issubclass(cls, notebook_tqdm)
+
+
+def _progress_bar(total: int, progress: Any) -> Any:
+    """The ``tqdm.auto`` bar of a batch of ``total`` runs, or None.
+
+    ``progress=False``: none. ``True``: always, in a notebook or on stderr (an error
+    without tqdm). ``None`` (automatic): from :data:`PROGRESS_MIN_RUNS` runs, if tqdm is
+    installed, shown once the batch has run :data:`PROGRESS_DELAY` s, and on stderr
+    only when it is a terminal (logs and pipes get no bar lines)."""
+    if progress is not None and not isinstance(progress, (bool, np.bool_)):
+        raise TypeError(f"progress must be True, False or None, got {progress!r}")
+    if progress is not None and not progress:
+        return None
+    if progress is None and total < PROGRESS_MIN_RUNS:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        if progress:
+            raise ImportError(
+                "simulate_many(progress=True) needs tqdm: pip install 'gripcore[sweep]' "
+                "(or pip install tqdm)"
+            ) from None
+        return None
+    options: dict[str, Any] = {"total": total, "unit": "run", "desc": "simulate_many",
+                               "leave": False}
+    if progress is None:
+        options["delay"] = PROGRESS_DELAY
+    if _in_notebook(tqdm):
+        return tqdm(**options)
+    return tqdm(file=sys.stderr, disable=None if progress is None else False, **options)
 
 
 def simulate_many(
-    cfgs: Iterable[ConfigLike], threads: int | None = None, on_error: str = "raise"
+    cfgs: Iterable[ConfigLike],
+    threads: int | None = None,
+    on_error: str = "raise",
+    *,
+    progress: bool | None = None,
 ) -> list[Result]:
     """Run several simulations in parallel in the core. Results come back in input order.
+
+    Each worker thread takes the next run when it is free, so a run that diverges or ends
+    early frees its thread for the others at once; every Result is bit-identical to
+    :func:`simulate` of the same config.
 
     Args:
         cfgs: a list of configs (each a :class:`Config`, dict, TOML path or preset name).
@@ -125,16 +230,33 @@ def simulate_many(
             run, in input order, that diverged, with ``.results`` holding every run's
             Result; ``"return"`` returns every Result, a diverged one with
             ``.divergence`` set and its partial log.
+        progress: a ``tqdm.auto`` progress bar of finished runs (a widget in Jupyter, a
+            text bar on stderr elsewhere), updated about every 20 ms without slowing the
+            runs. ``None`` (default): on for batches of 8 runs or more, shown once the
+            batch has run for a second, on stderr only when it is a terminal, and off
+            without tqdm. ``True``: always shown (needs tqdm, in the ``sweep`` extra:
+            ``pip install 'gripcore[sweep]'``; without it an ``ImportError``).
+            ``False``: none.
 
     Raises:
-        TypeError: ``cfgs`` is one config, not a list of them.
+        TypeError: ``cfgs`` is one config, not a list of them; or ``progress`` is not
+            True, False or None.
         ConfigError: a config is invalid (the message names its index, ``configs[1]: ...``),
             or ``threads`` is not a positive integer; raised before any run.
+        ImportError: ``progress=True`` without tqdm installed.
         SimulationDiverged: with ``on_error="raise"``, for the first run that diverged.
     """
     if on_error not in ON_ERROR:
         raise ValueError(f"on_error must be 'raise' or 'return', got {on_error!r}")
-    results = run_many(_configs(cfgs), threads)
+    configs = _configs(cfgs)
+    bar = _progress_bar(len(configs), progress)
+    if bar is None:
+        results = run_many(configs, threads)
+    else:
+        try:
+            results = run_many(configs, threads, lambda done: bar.update(done - bar.n))
+        finally:
+            bar.close()
     for res in results:  # a loop, not a comprehension: keeps stacklevel exact
         _warn(res, stacklevel=2)
     if on_error == "raise":

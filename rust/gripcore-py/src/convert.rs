@@ -298,13 +298,41 @@ fn config_from_dict(cfg: &Bound<'_, PyAny>) -> (Config, Vec<Violation>) {
     (c, errors)
 }
 
-/// A dict, converted and validated by the core: the run's parameters, or every
-/// violation (of the dict's shape first, then of the core's rules).
-pub fn params_from_dict(
+/// A config, converted (not yet validated): a nested dict, or a `gripcore.Config` (any
+/// object with a `to_core()` method), whose sections are read as they are stored (a
+/// `None` of a derived field is the core's "derive it", as `to_core` spells it out), and
+/// that falls back to `to_core()` if they are not plainly readable.
+pub fn config_from(cfg: &Bound<'_, PyAny>) -> PyResult<(Config, Vec<Violation>)> {
+    if let Ok(dict) = cfg.cast::<PyDict>() {
+        return Ok(read_dict(dict));
+    }
+    let py = cfg.py();
+    let to_core = pyo3::intern!(py, "to_core");
+    if !cfg.hasattr(to_core)? {
+        return Ok(config_from_dict(cfg));
+    }
+    if let Some(c) = fast::config_object(cfg) {
+        return Ok((c, Vec::new()));
+    }
+    Ok(config_from_dict(&cfg.call_method0(to_core)?))
+}
+
+/// A dict read by the fast path when every key and value is plain, else by the path that
+/// reports every violation (in the dict's order).
+fn read_dict(dict: &Bound<'_, PyDict>) -> (Config, Vec<Violation>) {
+    match fast::config_dict(dict) {
+        Some(c) => (c, Vec::new()),
+        None => config_from_dict(dict.as_any()),
+    }
+}
+
+/// Converted parameters: the run's parameters, or every violation (of the dict's shape
+/// first, then of the core's rules).
+pub fn params_from_config(
     py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
+    c: &Config,
+    mut errors: Vec<Violation>,
 ) -> PyResult<Result<Params, Vec<Violation>>> {
-    let (c, mut errors) = config_from_dict(cfg);
     match c.validate() {
         Ok(p) if errors.is_empty() => Ok(Ok(p)),
         Ok(_) => Ok(Err(errors)),
@@ -312,5 +340,214 @@ pub fn params_from_dict(
             from_core(py, &core, &mut errors)?;
             Ok(Err(errors))
         }
+    }
+}
+
+/// A dict, converted and validated by the core: the run's parameters, or every violation
+/// (of the dict's shape first, then of the core's rules).
+pub fn params_from_dict(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+) -> PyResult<Result<Params, Vec<Violation>>> {
+    let (c, errors) = match cfg.cast::<PyDict>() {
+        Ok(dict) => read_dict(dict),
+        Err(_) => config_from_dict(cfg),
+    };
+    params_from_config(py, &c, errors)
+}
+
+/// The fast path: the schema's fields looked up by interned name (no key is converted to
+/// Rust, no path formatted, no error built), each value read only if it is plainly of its
+/// kind (a float, an int, a list or tuple of them, a str word). `None` as soon as anything
+/// is not: the caller then reads the dict again on the reporting path, so the errors are
+/// exactly that path's. When it succeeds, the config is the one that path reads.
+mod fast {
+    use gripcore::config::schema::FieldMut;
+    use gripcore::config::SECTIONS;
+    use gripcore::control::critic::{DesignMatrix, INPUTS};
+    use gripcore::{Config, Vector6};
+    use pyo3::prelude::*;
+    use pyo3::sync::PyOnceLock;
+    use pyo3::types::{PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+    /// Each section's name and its fields' names, interned once.
+    type Names = Vec<(Py<PyString>, Vec<Py<PyString>>)>;
+
+    fn names(py: Python<'_>) -> &Names {
+        static NAMES: PyOnceLock<Names> = PyOnceLock::new();
+        NAMES.get_or_init(py, || {
+            Config::default()
+                .sections()
+                .iter()
+                .map(|s| {
+                    let fields = s.fields().iter();
+                    (
+                        PyString::intern(py, s.name()).unbind(),
+                        fields
+                            .map(|f| PyString::intern(py, f.name).unbind())
+                            .collect(),
+                    )
+                })
+                .collect()
+        })
+    }
+
+    /// A plain number: a float (or subclass), or an int that is not a bool.
+    fn number(v: &Bound<'_, PyAny>) -> Option<f64> {
+        if let Ok(f) = v.cast::<PyFloat>() {
+            return Some(f.value());
+        }
+        if v.is_exact_instance_of::<PyInt>() {
+            return v.extract::<f64>().ok();
+        }
+        None
+    }
+
+    /// The items of a list or tuple of exactly `len` items, into `out`.
+    fn each(
+        v: &Bound<'_, PyAny>,
+        len: usize,
+        mut out: impl FnMut(usize, &Bound<'_, PyAny>) -> bool,
+    ) -> bool {
+        if let Ok(l) = v.cast::<PyList>() {
+            l.len() == len && l.iter().enumerate().all(|(i, x)| out(i, &x))
+        } else if let Ok(t) = v.cast::<PyTuple>() {
+            t.len() == len && t.iter().enumerate().all(|(i, x)| out(i, &x))
+        } else {
+            false
+        }
+    }
+
+    fn axes(v: &Bound<'_, PyAny>) -> Option<Vector6> {
+        if let Some(x) = number(v) {
+            return Some(Vector6::repeat(x));
+        }
+        let mut out = Vector6::zeros();
+        each(v, gripcore::AXES, |i, x| {
+            match (number(x), out.get_mut(i)) {
+                (Some(x), Some(slot)) => {
+                    *slot = x;
+                    true
+                }
+                _ => false,
+            }
+        })
+        .then_some(out)
+    }
+
+    fn matrix(v: &Bound<'_, PyAny>) -> Option<DesignMatrix> {
+        let mut out = DesignMatrix::zeros();
+        each(v, gripcore::AXES, |i, row| {
+            each(row, INPUTS, |j, x| match (number(x), out.get_mut((i, j))) {
+                (Some(x), Some(slot)) => {
+                    *slot = x;
+                    true
+                }
+                _ => false,
+            })
+        })
+        .then_some(out)
+    }
+
+    fn integer(v: &Bound<'_, PyAny>) -> Option<u64> {
+        if v.is_exact_instance_of::<PyInt>() {
+            v.extract::<u64>().ok()
+        } else {
+            None
+        }
+    }
+
+    /// `v` into `slot`, or false (the slot may then hold anything: the caller starts over).
+    fn read(slot: FieldMut<'_>, v: &Bound<'_, PyAny>) -> bool {
+        if v.is_none() {
+            return match slot {
+                FieldMut::OptionalAxis(x) => {
+                    *x = None;
+                    true
+                }
+                _ => false,
+            };
+        }
+        match slot {
+            FieldMut::Float(x) => number(v).map(|n| *x = n).is_some(),
+            FieldMut::Axis(x) => axes(v).map(|a| *x = a).is_some(),
+            FieldMut::OptionalAxis(x) => axes(v).map(|a| *x = Some(a)).is_some(),
+            FieldMut::U32(x) => integer(v)
+                .and_then(|n| u32::try_from(n).ok())
+                .map(|n| *x = n)
+                .is_some(),
+            FieldMut::U64(x) => integer(v).map(|n| *x = n).is_some(),
+            FieldMut::Matrix(x) => matrix(v).map(|m| *x = m).is_some(),
+            FieldMut::Word(x) => v
+                .cast::<PyString>()
+                .ok()
+                .and_then(|s| s.to_cow().ok().map(|w| x.set(&w)))
+                .unwrap_or(false),
+        }
+    }
+
+    /// Every field of `table` into `c`'s section `index`; false if a key is not a field
+    /// of it or a value is not plain.
+    fn section(
+        c: &mut Config,
+        index: usize,
+        fields: &[Py<PyString>],
+        table: &Bound<'_, PyDict>,
+    ) -> bool {
+        let Some(section) = c.sections_mut().into_iter().nth(index) else {
+            return false;
+        };
+        let mut found = 0;
+        for (field, name) in section.fields().iter().zip(fields) {
+            match table.get_item(name.bind(table.py())) {
+                Ok(Some(v)) => {
+                    found += 1;
+                    let read_ok = section
+                        .get_mut(field.name)
+                        .is_some_and(|slot| read(slot, &v));
+                    if !read_ok {
+                        return false;
+                    }
+                }
+                Ok(None) => {}
+                Err(_) => return false,
+            }
+        }
+        found == table.len()
+    }
+
+    /// A nested dict of sections, if every part of it is plain.
+    pub fn config_dict(dict: &Bound<'_, PyDict>) -> Option<Config> {
+        let py = dict.py();
+        let mut c = Config::default();
+        let mut found = 0;
+        for (index, (name, fields)) in names(py).iter().enumerate() {
+            let Ok(table) = dict.get_item(name.bind(py)) else {
+                return None;
+            };
+            let Some(table) = table else { continue };
+            found += 1;
+            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?) {
+                return None;
+            }
+        }
+        (found == dict.len()).then_some(c)
+    }
+
+    /// A `gripcore.Config`, read from its sections' attribute dicts (a frozen dataclass
+    /// instance holds exactly its fields), if they are plain.
+    pub fn config_object(cfg: &Bound<'_, PyAny>) -> Option<Config> {
+        let py = cfg.py();
+        let dict_name = pyo3::intern!(py, "__dict__");
+        let mut c = Config::default();
+        for (index, (name, fields)) in names(py).iter().enumerate() {
+            let section_obj = cfg.getattr(name.bind(py)).ok()?;
+            let table = section_obj.getattr(dict_name).ok()?;
+            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?) {
+                return None;
+            }
+        }
+        debug_assert_eq!(names(py).len(), SECTIONS.len());
+        Some(c)
     }
 }

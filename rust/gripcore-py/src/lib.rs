@@ -14,16 +14,17 @@ mod plant;
 mod schema;
 mod tick;
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
-use std::sync::OnceLock;
-use std::time::Duration;
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
 
+use gripcore::error::ConfigErrors;
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, Params};
+use gripcore::Config;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
-use rayon::prelude::*;
 
 use errors::{config_error, ConfigError, Violation};
 
@@ -34,7 +35,7 @@ pub struct Run {
 }
 
 /// Run validated parameters into their preallocated log, with no Python object in sight
-/// (so it runs with the GIL released and on rayon's threads).
+/// (so it runs with the GIL released and on a batch's worker threads).
 fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
     let outcome = gripcore::sim::run(params, &mut log, keep_going);
     Run { log, outcome }
@@ -49,19 +50,23 @@ static EXITING: AtomicBool = AtomicBool::new(false);
 /// starts from an `atexit` hook may still poll, the interpreter being alive around it.
 static EXIT_THREAD: OnceLock<std::thread::ThreadId> = OnceLock::new();
 
-/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
-/// `Some(err)` to stop with that error. Once the interpreter is shutting down, a run in
-/// any other thread never attaches again: its thread parks for good (the process is
-/// exiting; returning would make the run re-attach to a finalized interpreter).
-fn poll_signals() -> Option<PyErr> {
+/// Run `f` with the GIL, from a thread that released it. Once the interpreter is shutting
+/// down, a run in any other thread never attaches again: its thread parks for good (the
+/// process is exiting; returning would make the run re-attach to a finalized interpreter).
+fn attach<R>(f: impl FnOnce(Python<'_>) -> R) -> R {
     if EXITING.load(Ordering::Acquire) && EXIT_THREAD.get() != Some(&std::thread::current().id()) {
         park_forever();
     }
-    match Python::try_attach(|py| py.check_signals()) {
-        Some(Ok(())) => None,
-        Some(Err(e)) => Some(e),
+    match Python::try_attach(f) {
+        Some(r) => r,
         None => park_forever(),
     }
+}
+
+/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
+/// `Some(err)` to stop with that error (see [`attach`] for a shutting-down interpreter).
+fn poll_signals() -> Option<PyErr> {
+    attach(|py| py.check_signals()).err()
 }
 
 /// Never return (the interpreter is gone or going; the process exits around us).
@@ -93,6 +98,22 @@ struct Prepared {
     log: Log,
 }
 
+/// The core's checks of a converted config (no Python involved: they run on the batch's
+/// threads): parameters, warnings and log size, or the core's violations.
+#[allow(clippy::result_large_err)] // as `Config::validate`: no heap, kept inline
+fn validate_config(c: &Config) -> Result<Checked, ConfigErrors> {
+    let params = c.validate()?;
+    let warnings = gripcore::sim::warnings::warnings(&params)
+        .map(|w| w.to_string())
+        .collect();
+    let samples = params.sim().log_len();
+    Ok(Checked {
+        params,
+        warnings,
+        samples,
+    })
+}
+
 /// The `ConfigError` for logs that do not fit: it names `sim.log_every` and the size.
 fn too_large(py: Python<'_>, what: &str, bytes: f64, limit: &str, prefix: &str) -> PyErr {
     let rule = format!(
@@ -108,20 +129,35 @@ fn too_large(py: Python<'_>, what: &str, bytes: f64, limit: &str, prefix: &str) 
     )
 }
 
-/// Validate a config dict into core parameters; every violation is reported, prefixed by
-/// `prefix` (`configs[3]: `).
+/// Validate a config (a dict, or a `gripcore.Config`) into core parameters; every
+/// violation is reported, prefixed by `prefix` (`configs[3]: `).
 fn check(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Checked> {
-    let params = convert::params_from_dict(py, cfg)?
-        .map_err(|violations| config_error(py, &violations, prefix))?;
-    let warnings = gripcore::sim::warnings::warnings(&params)
-        .map(|w| w.to_string())
-        .collect();
-    let samples = params.sim().log_len();
-    Ok(Checked {
-        params,
-        warnings,
-        samples,
-    })
+    let (c, errors) = convert::config_from(cfg)?;
+    if !errors.is_empty() {
+        return Err(shape_error(py, &c, errors, prefix));
+    }
+    validate_config(&c).or_else(|core| Err(core_error(py, &core, Vec::new(), prefix)))
+}
+
+/// The error of a config whose dict is misshapen: those violations, then the core's.
+fn shape_error(py: Python<'_>, c: &Config, errors: Vec<Violation>, prefix: &str) -> PyErr {
+    match c.validate() {
+        Ok(_) => config_error(py, &errors, prefix),
+        Err(core) => core_error(py, &core, errors, prefix),
+    }
+}
+
+/// The error of the core's violations (after `errors`, the dict's own).
+fn core_error(
+    py: Python<'_>,
+    core: &ConfigErrors,
+    mut errors: Vec<Violation>,
+    prefix: &str,
+) -> PyErr {
+    match errors::from_core(py, core, &mut errors) {
+        Ok(()) => config_error(py, &errors, prefix),
+        Err(e) => e,
+    }
 }
 
 /// Check the logs of `runs` (all allocated at once) against the machine's available
@@ -140,8 +176,8 @@ fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Pre
         let mut total = 0.0;
         for (i, r) in runs.iter().enumerate() {
             let bytes = Log::bytes_for(r.samples);
-            let what = format!("its log of {} samples", r.samples);
             if bytes > available {
+                let what = format!("its log of {} samples", r.samples);
                 return Err(too_large(py, &what, bytes, &limit, &prefix(i)));
             }
             total += bytes;
@@ -176,6 +212,7 @@ fn prepare(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<Prepared> {
 }
 
 /// Run one simulation. The GIL is released for the run; Ctrl-C is polled while it goes.
+/// `cfg` is a core dict (`Config.to_core()`) or a `gripcore.Config`.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let Prepared {
@@ -226,15 +263,70 @@ fn worker_count(threads: Option<&Bound<'_, PyAny>>, runs: usize) -> PyResult<usi
     Ok(asked.unwrap_or(cores).min(runs.max(1)))
 }
 
-/// Run many simulations in parallel on rayon's threads, the GIL released; results in
-/// input order, each identical to a single `simulate` of the same config. At most one
-/// thread per run (and per core, unless `threads` asks for more).
+/// Configs checked by the core on this many threads only when there are at least this
+/// many of them: below it, starting the threads costs more than the checks.
+const PARALLEL_CHECKS: usize = 64;
+
+/// `f` of every item, on `workers` threads (each takes the next item when it is free), in
+/// input order; None if a thread panicked.
+fn par_map<T: Sync, R: Send>(
+    workers: usize,
+    items: &[T],
+    f: impl Fn(&T) -> R + Sync,
+) -> Option<Vec<R>> {
+    let workers = workers.min(items.len());
+    if workers <= 1 {
+        return Some(items.iter().map(f).collect());
+    }
+    let next = AtomicUsize::new(0);
+    let work = || {
+        let mut out = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(item) = items.get(i) else { break };
+            out.push((i, f(item)));
+        }
+        out
+    };
+    let parts = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..workers).map(|_| s.spawn(&work)).collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().ok())
+            .collect::<Option<Vec<_>>>()
+    })?;
+    let mut slots: Vec<Option<R>> = std::iter::repeat_with(|| None).take(items.len()).collect();
+    for (i, r) in parts.into_iter().flatten() {
+        if let Some(slot) = slots.get_mut(i) {
+            *slot = Some(r);
+        }
+    }
+    slots.into_iter().collect()
+}
+
+/// How often a batch's calling thread polls Ctrl-C and reports progress.
+const POLL: Duration = Duration::from_millis(20);
+
+/// A finished run on its way from a worker to the calling thread: its index and warnings.
+type Finished = (usize, Run, Vec<String>);
+
+/// Run many simulations in parallel, the GIL released; results in input order, each
+/// identical to a single `simulate` of the same config. At most one worker thread per run
+/// (and per core, unless `threads` asks for more); each takes the next run when it is
+/// free, so a run that ends early (or diverges) frees its thread at once. `cfgs` are core
+/// dicts (`Config.to_core()`) or `gripcore.Config`s. The configs are converted under the
+/// GIL, checked by the core on the workers' threads (every violation reported before any
+/// run), and each finished run's arrays are handed to numpy by the calling thread while
+/// the others still run. `progress`, if given, is called with the number of finished runs
+/// (increasing, ending at the number of runs) about every 20 ms while runs finish; an
+/// exception it raises stops the batch and is raised.
 #[pyfunction]
-#[pyo3(signature = (cfgs, threads=None))]
+#[pyo3(signature = (cfgs, threads=None, progress=None))]
 fn simulate_many<'py>(
     py: Python<'py>,
     cfgs: &Bound<'py, PyAny>,
     threads: Option<&Bound<'py, PyAny>>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     if !cfgs.is_instance_of::<PyList>() && !cfgs.is_instance_of::<PyTuple>() {
         return Err(pyo3::exceptions::PyTypeError::new_err(format!(
@@ -244,62 +336,189 @@ fn simulate_many<'py>(
     }
     let cfgs: Vec<Bound<'py, PyAny>> = cfgs.extract()?;
     let workers = worker_count(threads, cfgs.len())?;
-    let mut checked = Vec::with_capacity(cfgs.len());
+    let progress = match progress {
+        Some(p) if p.is_none() => None,
+        Some(p) if p.is_callable() => Some(p.clone().unbind()),
+        Some(p) => {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "progress must be a callable taking the number of finished runs, or None, got {}",
+                p.get_type().name()?
+            )))
+        }
+        None => None,
+    };
+    // Python objects are read under the GIL; the first misshapen config is reported at once.
+    let mut configs = Vec::with_capacity(cfgs.len());
     for (i, c) in cfgs.iter().enumerate() {
-        checked.push(check(py, c, &format!("configs[{i}]: "))?);
+        let (config, errors) = convert::config_from(c)?;
+        if !errors.is_empty() {
+            return Err(shape_error(py, &config, errors, &format!("configs[{i}]: ")));
+        }
+        configs.push(config);
     }
-    let all = allocate(py, checked, true)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .build()
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    let stop = AtomicBool::new(false);
-    let mut interrupt: Option<PyErr> = None;
-    let runs = py.detach(|| {
-        std::thread::scope(|scope| {
-            let (done, finished) = mpsc::channel();
-            let (pool, stop) = (&pool, &stop);
-            let worker = scope.spawn(move || {
-                let runs = pool.install(|| {
-                    all.into_par_iter()
-                        .map(
-                            |Prepared {
-                                 params,
-                                 warnings,
-                                 log,
-                             }| {
-                                (
-                                    run(&params, log, || !stop.load(Ordering::Relaxed)),
-                                    warnings,
-                                )
-                            },
-                        )
-                        .collect::<Vec<_>>()
-                });
-                // The receiver may be gone only if the caller stopped waiting; nothing to do then.
-                let _ = done.send(());
-                runs
-            });
-            // Wake at once when the batch is done; every 20 ms otherwise, to poll Ctrl-C.
-            while let Err(RecvTimeoutError::Timeout) =
-                finished.recv_timeout(Duration::from_millis(20))
-            {
-                if let Some(e) = poll_signals() {
-                    interrupt = Some(e);
-                    stop.store(true, Ordering::Relaxed);
-                }
+    drop(cfgs);
+    // The core's checks need no Python: on the workers' threads for a large batch.
+    let check_workers = if configs.len() >= PARALLEL_CHECKS {
+        workers
+    } else {
+        1
+    };
+    let checked = py
+        .detach(|| par_map(check_workers, &configs, validate_config))
+        .ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("a batch worker thread failed"))?;
+    let mut valid = Vec::with_capacity(checked.len());
+    for (i, r) in checked.into_iter().enumerate() {
+        match r {
+            Ok(c) => valid.push(c),
+            Err(core) => {
+                return Err(core_error(
+                    py,
+                    &core,
+                    Vec::new(),
+                    &format!("configs[{i}]: "),
+                ))
             }
-            worker.join()
+        }
+    }
+    let all = allocate(py, valid, true)?;
+    run_batch(py, all, workers, progress.as_ref())
+}
+
+/// Run `all` on `workers` threads; the calling thread (the GIL released but for short
+/// moments) turns each finished run into its dict, polls Ctrl-C and reports progress.
+fn run_batch<'py>(
+    py: Python<'py>,
+    all: Vec<Prepared>,
+    workers: usize,
+    progress: Option<&Py<PyAny>>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let n = all.len();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let jobs = Mutex::new(all.into_iter().enumerate());
+    let stop = AtomicBool::new(false);
+    let mut slots: Vec<Option<Py<PyDict>>> = std::iter::repeat_with(|| None).take(n).collect();
+    let mut failure: Option<PyErr> = None;
+    let panicked = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = mpsc::channel::<Finished>();
+            let handles: Vec<_> = (0..workers)
+                .map(|_| {
+                    let done = done.clone();
+                    let (jobs, stop) = (&jobs, &stop);
+                    scope.spawn(move || {
+                        while !stop.load(Ordering::Relaxed) {
+                            // The lock is held only to take the next run.
+                            let next = jobs.lock().ok().and_then(|mut j| j.next());
+                            let Some((i, job)) = next else { break };
+                            let Prepared {
+                                params,
+                                warnings,
+                                log,
+                            } = job;
+                            let r = run(&params, log, || !stop.load(Ordering::Relaxed));
+                            if done.send((i, r, warnings)).is_err() {
+                                break;
+                            }
+                        }
+                    })
+                })
+                .collect();
+            drop(done);
+            collect(&finished, &mut slots, &stop, progress, &mut failure);
+            // Every worker is joined here, so none can panic past this point.
+            handles
+                .into_iter()
+                .fold(false, |any, h| h.join().is_err() || any)
         })
     });
-    if let Some(e) = interrupt {
+    if let Some(e) = failure {
         return Err(e);
     }
-    let runs = runs
-        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("a batch worker thread failed"))?;
-    runs.into_iter()
-        .map(|(r, w)| output::to_dict(py, r, &w))
+    if panicked {
+        return Err(pyo3::exceptions::PyRuntimeError::new_err(
+            "a batch worker thread failed",
+        ));
+    }
+    slots
+        .into_iter()
+        .map(|d| {
+            d.map(|d| d.into_bound(py)).ok_or_else(|| {
+                pyo3::exceptions::PyRuntimeError::new_err("a run of the batch did not finish")
+            })
+        })
         .collect()
+}
+
+/// The calling thread's side of a batch, until every worker is done: each finished run
+/// into its slot's dict (the GIL taken once for all that have arrived), and every
+/// [`POLL`] Ctrl-C checked and `progress` called with the count if it changed. The first
+/// error (an interrupt, or one the callback raised) stops the batch: the runs in flight
+/// stop at their next poll, no other starts, and their outputs are dropped.
+fn collect(
+    finished: &mpsc::Receiver<Finished>,
+    slots: &mut [Option<Py<PyDict>>],
+    stop: &AtomicBool,
+    progress: Option<&Py<PyAny>>,
+    failure: &mut Option<PyErr>,
+) {
+    let (mut count, mut reported) = (0usize, 0usize);
+    let mut arrived: Vec<Finished> = Vec::new();
+    let mut polled = Instant::now();
+    loop {
+        let over = match finished.recv_timeout(POLL.saturating_sub(polled.elapsed())) {
+            Ok(f) => {
+                arrived.push(f);
+                arrived.extend(finished.try_iter());
+                false
+            }
+            Err(RecvTimeoutError::Timeout) => false,
+            Err(RecvTimeoutError::Disconnected) => true,
+        };
+        if failure.is_some() {
+            arrived.clear();
+            if over {
+                return;
+            }
+            continue;
+        }
+        let tick = over || polled.elapsed() >= POLL;
+        if arrived.is_empty() && !tick {
+            continue;
+        }
+        let result = attach(|py| -> PyResult<()> {
+            for (i, r, warnings) in arrived.drain(..) {
+                let d = output::to_dict(py, r, &warnings)?;
+                if let Some(slot) = slots.get_mut(i) {
+                    *slot = Some(d.unbind());
+                }
+                count += 1;
+            }
+            if tick {
+                if !over {
+                    py.check_signals()?;
+                }
+                if let Some(p) = progress {
+                    if count != reported {
+                        reported = count;
+                        p.call1(py, (count,))?;
+                    }
+                }
+            }
+            Ok(())
+        });
+        if let Err(e) = result {
+            *failure = Some(e);
+            stop.store(true, Ordering::Relaxed);
+        }
+        if over {
+            return;
+        }
+        if tick {
+            polled = Instant::now();
+        }
+    }
 }
 
 /// The time grid and log a config gives, without running it: `steps`, `period` (s),

@@ -4,8 +4,9 @@ use gripcore::sim::metrics::Metrics;
 use gripcore::Vector6;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 
 use crate::Run;
 
@@ -15,54 +16,65 @@ fn vec6<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyArray1<f64>> {
 
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("rms_tracking_error", m.rms_tracking_error)?;
-    d.set_item("max_tracking_error", m.max_tracking_error)?;
-    d.set_item("max_tracking_error_after_1s", m.max_tracking_error_after_1s)?;
-    d.set_item("settling_time", m.settling_time)?;
-    d.set_item("settling_band", m.settling_band)?;
-    d.set_item("contact_time", vec6(py, &m.contact_time))?;
-    d.set_item("contact_made", PyArray1::from_slice(py, &m.contact_made))?;
-    d.set_item("final_force_error", vec6(py, &m.final_force_error))?;
-    d.set_item("force_overshoot", vec6(py, &m.force_overshoot))?;
-    d.set_item("max_penetration", m.max_penetration)?;
-    d.set_item("rms_nn_error", m.rms_nn_error)?;
+    d.set_item(intern!(py, "rms_tracking_error"), m.rms_tracking_error)?;
+    d.set_item(intern!(py, "max_tracking_error"), m.max_tracking_error)?;
+    d.set_item(
+        intern!(py, "max_tracking_error_after_1s"),
+        m.max_tracking_error_after_1s,
+    )?;
+    d.set_item(intern!(py, "settling_time"), m.settling_time)?;
+    d.set_item(intern!(py, "settling_band"), m.settling_band)?;
+    d.set_item(intern!(py, "contact_time"), vec6(py, &m.contact_time))?;
+    d.set_item(
+        intern!(py, "contact_made"),
+        PyArray1::from_slice(py, &m.contact_made),
+    )?;
+    d.set_item(
+        intern!(py, "final_force_error"),
+        vec6(py, &m.final_force_error),
+    )?;
+    d.set_item(intern!(py, "force_overshoot"), vec6(py, &m.force_overshoot))?;
+    d.set_item(intern!(py, "max_penetration"), m.max_penetration)?;
+    d.set_item(intern!(py, "rms_nn_error"), m.rms_nn_error)?;
     Ok(d)
 }
 
-/// The dict `gripcore.simulate` builds its `Result` from.
+/// The dict `gripcore.simulate` builds its `Result` from. The log's buffers become the
+/// arrays' memory (no copy); the keys are interned once.
 pub fn to_dict<'py>(
     py: Python<'py>,
     run: Run,
     warnings: &[String],
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let n = run.log.len();
     let outcome = run.outcome;
-    let log = run.log;
-    let t = log.t.clone();
-    d.set_item("t", t.into_pyarray(py))?;
+    let mut log = run.log;
+    let n = log.len();
+    let t = std::mem::take(&mut log.t);
+    d.set_item(intern!(py, "t"), t.into_pyarray(py))?;
     for (name, data) in log.into_columns() {
+        let key = PyString::intern(py, name);
         if name == "weights_norm" {
-            d.set_item(name, data.into_pyarray(py))?;
+            d.set_item(key, data.into_pyarray(py))?;
         } else {
             let arr = Array2::from_shape_vec((n, gripcore::AXES), data)
                 .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-            d.set_item(name, arr.into_pyarray(py))?;
+            d.set_item(key, arr.into_pyarray(py))?;
         }
     }
-    d.set_item("metrics", metrics_dict(py, &outcome.metrics)?)?;
+    d.set_item(intern!(py, "metrics"), metrics_dict(py, &outcome.metrics)?)?;
     match outcome.divergence {
-        None => d.set_item("divergence", py.None())?,
+        None => d.set_item(intern!(py, "divergence"), py.None())?,
         Some(div) => {
             let dv = PyDict::new(py);
             dv.set_item("t", div.t)?;
             dv.set_item("axis", div.axis)?;
             dv.set_item("quantity", div.quantity.name())?;
             dv.set_item("message", div.to_string())?;
-            d.set_item("divergence", dv)?;
+            d.set_item(intern!(py, "divergence"), dv)?;
         }
     }
-    d.set_item("steps", outcome.steps)?;
-    d.set_item("warnings", warnings.to_vec())?;
+    d.set_item(intern!(py, "steps"), outcome.steps)?;
+    d.set_item(intern!(py, "warnings"), warnings)?;
     Ok(d)
 }
