@@ -302,25 +302,27 @@ fn config_from_dict(cfg: &Bound<'_, PyAny>) -> (Config, Vec<Violation>) {
 /// object with a `to_core()` method), whose sections are read as they are stored (a
 /// `None` of a derived field is the core's "derive it", as `to_core` spells it out), and
 /// that falls back to `to_core()` if they are not plainly readable.
-pub fn config_from(cfg: &Bound<'_, PyAny>) -> PyResult<(Config, Vec<Violation>)> {
+pub fn config_from(cfg: &Bound<'_, PyAny>, memo: &mut Memo) -> PyResult<(Config, Vec<Violation>)> {
     if let Ok(dict) = cfg.cast::<PyDict>() {
-        return Ok(read_dict(dict));
+        return Ok(read_dict(dict, memo));
     }
     let py = cfg.py();
     let to_core = pyo3::intern!(py, "to_core");
     if !cfg.hasattr(to_core)? {
         return Ok(config_from_dict(cfg));
     }
-    if let Some(c) = fast::config_object(cfg) {
+    if let Some(c) = fast::config_object(cfg, memo) {
         return Ok((c, Vec::new()));
     }
     Ok(config_from_dict(&cfg.call_method0(to_core)?))
 }
 
+pub use fast::Memo;
+
 /// A dict read by the fast path when every key and value is plain, else by the path that
 /// reports every violation (in the dict's order).
-fn read_dict(dict: &Bound<'_, PyDict>) -> (Config, Vec<Violation>) {
-    match fast::config_dict(dict) {
+fn read_dict(dict: &Bound<'_, PyDict>, memo: &mut Memo) -> (Config, Vec<Violation>) {
+    match fast::config_dict(dict, memo) {
         Some(c) => (c, Vec::new()),
         None => config_from_dict(dict.as_any()),
     }
@@ -350,7 +352,7 @@ pub fn params_from_dict(
     cfg: &Bound<'_, PyAny>,
 ) -> PyResult<Result<Params, Vec<Violation>>> {
     let (c, errors) = match cfg.cast::<PyDict>() {
-        Ok(dict) => read_dict(dict),
+        Ok(dict) => read_dict(dict, &mut Memo::default()),
         Err(_) => config_from_dict(cfg),
     };
     params_from_config(py, &c, errors)
@@ -372,6 +374,19 @@ mod fast {
 
     /// Each section's name and its fields' names, interned once.
     type Names = Vec<(Py<PyString>, Vec<Py<PyString>>)>;
+
+    /// A row of the design matrix.
+    type Row = [f64; INPUTS];
+
+    /// What a batch has read, by the identity of the Python objects: a Config's sections
+    /// are immutable, and the configs `replace` makes share every section (and every row
+    /// of `B`) they do not change, so each distinct one is read once. Valid while the
+    /// objects are alive (the batch holds them).
+    #[derive(Default)]
+    pub struct Memo {
+        sections: Vec<Option<(usize, Config)>>,
+        rows: [Option<(usize, Row)>; gripcore::AXES],
+    }
 
     fn names(py: Python<'_>) -> &Names {
         static NAMES: PyOnceLock<Names> = PyOnceLock::new();
@@ -435,16 +450,45 @@ mod fast {
         .then_some(out)
     }
 
-    fn matrix(v: &Bound<'_, PyAny>) -> Option<DesignMatrix> {
+    /// One row of `B`: from the memo if it is the same tuple (immutable, unlike a list)
+    /// as the last row `i` read.
+    fn row(v: &Bound<'_, PyAny>, i: usize, memo: &mut Memo) -> Option<Row> {
+        // 0 is no object's address: a list is never looked up nor kept.
+        let id = if v.is_exact_instance_of::<PyTuple>() {
+            v.as_ptr() as usize
+        } else {
+            0
+        };
+        let known = memo.rows.get(i).copied().flatten();
+        if let Some((_, r)) = known.filter(|(seen, _)| id != 0 && *seen == id) {
+            return Some(r);
+        }
+        let mut out = [0.0; INPUTS];
+        let ok = each(v, INPUTS, |j, x| match (number(x), out.get_mut(j)) {
+            (Some(x), Some(slot)) => {
+                *slot = x;
+                true
+            }
+            _ => false,
+        });
+        if let (true, true, Some(slot)) = (ok, id != 0, memo.rows.get_mut(i)) {
+            *slot = Some((id, out));
+        }
+        ok.then_some(out)
+    }
+
+    fn matrix(v: &Bound<'_, PyAny>, memo: &mut Memo) -> Option<DesignMatrix> {
         let mut out = DesignMatrix::zeros();
-        each(v, gripcore::AXES, |i, row| {
-            each(row, INPUTS, |j, x| match (number(x), out.get_mut((i, j))) {
-                (Some(x), Some(slot)) => {
-                    *slot = x;
-                    true
+        each(v, gripcore::AXES, |i, r| match row(r, i, memo) {
+            Some(r) => {
+                for (j, x) in r.iter().enumerate() {
+                    if let Some(slot) = out.get_mut((i, j)) {
+                        *slot = *x;
+                    }
                 }
-                _ => false,
-            })
+                true
+            }
+            None => false,
         })
         .then_some(out)
     }
@@ -458,7 +502,7 @@ mod fast {
     }
 
     /// `v` into `slot`, or false (the slot may then hold anything: the caller starts over).
-    fn read(slot: FieldMut<'_>, v: &Bound<'_, PyAny>) -> bool {
+    fn read(slot: FieldMut<'_>, v: &Bound<'_, PyAny>, memo: &mut Memo) -> bool {
         if v.is_none() {
             return match slot {
                 FieldMut::OptionalAxis(x) => {
@@ -477,7 +521,7 @@ mod fast {
                 .map(|n| *x = n)
                 .is_some(),
             FieldMut::U64(x) => integer(v).map(|n| *x = n).is_some(),
-            FieldMut::Matrix(x) => matrix(v).map(|m| *x = m).is_some(),
+            FieldMut::Matrix(x) => matrix(v, memo).map(|m| *x = m).is_some(),
             FieldMut::Word(x) => v
                 .cast::<PyString>()
                 .ok()
@@ -493,6 +537,7 @@ mod fast {
         index: usize,
         fields: &[Py<PyString>],
         table: &Bound<'_, PyDict>,
+        memo: &mut Memo,
     ) -> bool {
         let Some(section) = c.sections_mut().into_iter().nth(index) else {
             return false;
@@ -504,7 +549,7 @@ mod fast {
                     found += 1;
                     let read_ok = section
                         .get_mut(field.name)
-                        .is_some_and(|slot| read(slot, &v));
+                        .is_some_and(|slot| read(slot, &v, memo));
                     if !read_ok {
                         return false;
                     }
@@ -517,7 +562,7 @@ mod fast {
     }
 
     /// A nested dict of sections, if every part of it is plain.
-    pub fn config_dict(dict: &Bound<'_, PyDict>) -> Option<Config> {
+    pub fn config_dict(dict: &Bound<'_, PyDict>, memo: &mut Memo) -> Option<Config> {
         let py = dict.py();
         let mut c = Config::default();
         let mut found = 0;
@@ -527,27 +572,57 @@ mod fast {
             };
             let Some(table) = table else { continue };
             found += 1;
-            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?) {
+            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?, memo) {
                 return None;
             }
         }
         (found == dict.len()).then_some(c)
     }
 
+    /// Section `index` of `from` into `to`; false for an index with no section.
+    fn copy_section(to: &mut Config, from: &Config, index: usize) -> bool {
+        match SECTIONS.get(index).copied() {
+            Some("gripper") => to.gripper = from.gripper,
+            Some("friction") => to.friction = from.friction,
+            Some("contact") => to.contact = from.contact,
+            Some("reference") => to.reference = from.reference,
+            Some("force") => to.force = from.force,
+            Some("controller") => to.controller = from.controller,
+            Some("observer") => to.observer = from.observer,
+            Some("disturbance") => to.disturbance = from.disturbance,
+            Some("noise") => to.noise = from.noise,
+            Some("sim") => to.sim = from.sim,
+            _ => return false,
+        }
+        true
+    }
+
     /// A `gripcore.Config`, read from its sections' attribute dicts (a frozen dataclass
-    /// instance holds exactly its fields), if they are plain.
-    pub fn config_object(cfg: &Bound<'_, PyAny>) -> Option<Config> {
+    /// instance holds exactly its fields), if they are plain; a section object read
+    /// before in this batch is copied from the memo.
+    pub fn config_object(cfg: &Bound<'_, PyAny>, memo: &mut Memo) -> Option<Config> {
         let py = cfg.py();
         let dict_name = pyo3::intern!(py, "__dict__");
         let mut c = Config::default();
-        for (index, (name, fields)) in names(py).iter().enumerate() {
+        let names = names(py);
+        memo.sections.resize(names.len(), None);
+        for (index, (name, fields)) in names.iter().enumerate() {
             let section_obj = cfg.getattr(name.bind(py)).ok()?;
+            let id = section_obj.as_ptr() as usize;
+            let known = memo.sections.get(index).and_then(|m| m.as_ref());
+            if let Some((_, from)) = known.filter(|(seen, _)| *seen == id) {
+                if copy_section(&mut c, from, index) {
+                    continue;
+                }
+            }
             let table = section_obj.getattr(dict_name).ok()?;
-            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?) {
+            if !section(&mut c, index, fields, table.cast::<PyDict>().ok()?, memo) {
                 return None;
             }
+            if let Some(slot) = memo.sections.get_mut(index) {
+                *slot = Some((id, c));
+            }
         }
-        debug_assert_eq!(names(py).len(), SECTIONS.len());
         Some(c)
     }
 }

@@ -132,11 +132,11 @@ fn too_large(py: Python<'_>, what: &str, bytes: f64, limit: &str, prefix: &str) 
 /// Validate a config (a dict, or a `gripcore.Config`) into core parameters; every
 /// violation is reported, prefixed by `prefix` (`configs[3]: `).
 fn check(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Checked> {
-    let (c, errors) = convert::config_from(cfg)?;
+    let (c, errors) = convert::config_from(cfg, &mut convert::Memo::default())?;
     if !errors.is_empty() {
         return Err(shape_error(py, &c, errors, prefix));
     }
-    validate_config(&c).or_else(|core| Err(core_error(py, &core, Vec::new(), prefix)))
+    validate_config(&c).map_err(|core| core_error(py, &core, Vec::new(), prefix))
 }
 
 /// The error of a config whose dict is misshapen: those violations, then the core's.
@@ -160,17 +160,18 @@ fn core_error(
     }
 }
 
+/// The prefix that names run `i` of a batch in an error (`configs[3]: `).
+fn run_prefix(i: usize, batch: bool) -> String {
+    if batch {
+        format!("configs[{i}]: ")
+    } else {
+        String::new()
+    }
+}
+
 /// Check the logs of `runs` (all allocated at once) against the machine's available
-/// memory, then allocate each; an error names the run (`configs[i]: `) whose log does not
-/// fit, or the batch.
-fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Prepared>> {
-    let prefix = |i: usize| {
-        if batch {
-            format!("configs[{i}]: ")
-        } else {
-            String::new()
-        }
-    };
+/// memory; an error names the run (`configs[i]: `) whose log does not fit, or the batch.
+fn check_memory(py: Python<'_>, runs: &[Checked], batch: bool) -> PyResult<()> {
     if let Some(available) = memory::available_bytes() {
         let limit = format!("the {:.3} GB of memory available", available / 1e9);
         let mut total = 0.0;
@@ -178,7 +179,7 @@ fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Pre
             let bytes = Log::bytes_for(r.samples);
             if bytes > available {
                 let what = format!("its log of {} samples", r.samples);
-                return Err(too_large(py, &what, bytes, &limit, &prefix(i)));
+                return Err(too_large(py, &what, bytes, &limit, &run_prefix(i, batch)));
             }
             total += bytes;
         }
@@ -187,13 +188,29 @@ fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Pre
             return Err(too_large(py, &what, total, &limit, ""));
         }
     }
+    Ok(())
+}
+
+/// The error for a log of `samples` that could not be allocated.
+fn not_allocated(py: Python<'_>, samples: usize, prefix: &str) -> PyErr {
+    let what = format!("its log of {samples} samples");
+    too_large(
+        py,
+        &what,
+        Log::bytes_for(samples),
+        "can be allocated",
+        prefix,
+    )
+}
+
+/// Check the logs of `runs` against the available memory, then allocate each.
+fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Prepared>> {
+    check_memory(py, &runs, batch)?;
     let mut out = Vec::with_capacity(runs.len());
     for (i, r) in runs.into_iter().enumerate() {
         let n = r.samples;
-        let log = Log::try_with_capacity(n).map_err(|_| {
-            let what = format!("its log of {n} samples");
-            too_large(py, &what, Log::bytes_for(n), "can be allocated", &prefix(i))
-        })?;
+        let log =
+            Log::try_with_capacity(n).map_err(|_| not_allocated(py, n, &run_prefix(i, batch)))?;
         out.push(Prepared {
             params: r.params,
             warnings: r.warnings,
@@ -289,10 +306,23 @@ fn par_map<T: Sync, R: Send>(
         out
     };
     let parts = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..workers).map(|_| s.spawn(&work)).collect();
-        handles
+        // A thread that cannot be started leaves its share to the others (or to this one).
+        let handles: Vec<_> = (0..workers)
+            .filter_map(|_| {
+                let builder = std::thread::Builder::new().name("gripcore-check".into());
+                builder.spawn_scoped(s, work).ok()
+            })
+            .collect();
+        let mine = if handles.is_empty() {
+            Some(work())
+        } else {
+            None
+        };
+        // Every thread joined (one not joined that panicked would resume at the scope's end).
+        let joined: Vec<_> = handles.into_iter().map(|h| h.join().ok()).collect();
+        joined
             .into_iter()
-            .map(|h| h.join().ok())
+            .chain(mine.map(Some))
             .collect::<Option<Vec<_>>>()
     })?;
     let mut slots: Vec<Option<R>> = std::iter::repeat_with(|| None).take(items.len()).collect();
@@ -307,8 +337,9 @@ fn par_map<T: Sync, R: Send>(
 /// How often a batch's calling thread polls Ctrl-C and reports progress.
 const POLL: Duration = Duration::from_millis(20);
 
-/// A finished run on its way from a worker to the calling thread: its index and warnings.
-type Finished = (usize, Run, Vec<String>);
+/// A finished run on its way from a worker to the calling thread: its index, the run (or
+/// the size of the log that could not be allocated) and its warnings.
+type Finished = (usize, Result<Run, usize>, Vec<String>);
 
 /// Run many simulations in parallel, the GIL released; results in input order, each
 /// identical to a single `simulate` of the same config. At most one worker thread per run
@@ -349,8 +380,9 @@ fn simulate_many<'py>(
     };
     // Python objects are read under the GIL; the first misshapen config is reported at once.
     let mut configs = Vec::with_capacity(cfgs.len());
+    let mut memo = convert::Memo::default();
     for (i, c) in cfgs.iter().enumerate() {
-        let (config, errors) = convert::config_from(c)?;
+        let (config, errors) = convert::config_from(c, &mut memo)?;
         if !errors.is_empty() {
             return Err(shape_error(py, &config, errors, &format!("configs[{i}]: ")));
         }
@@ -380,15 +412,17 @@ fn simulate_many<'py>(
             }
         }
     }
-    let all = allocate(py, valid, true)?;
-    run_batch(py, all, workers, progress.as_ref())
+    // Every log is checked against the memory before any run; each worker allocates the
+    // log of the run it takes (its pages are first touched there, in parallel).
+    check_memory(py, &valid, true)?;
+    run_batch(py, valid, workers, progress.as_ref())
 }
 
 /// Run `all` on `workers` threads; the calling thread (the GIL released but for short
 /// moments) turns each finished run into its dict, polls Ctrl-C and reports progress.
 fn run_batch<'py>(
     py: Python<'py>,
-    all: Vec<Prepared>,
+    all: Vec<Checked>,
     workers: usize,
     progress: Option<&Py<PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
@@ -407,30 +441,41 @@ fn run_batch<'py>(
                 .map(|_| {
                     let done = done.clone();
                     let (jobs, stop) = (&jobs, &stop);
-                    scope.spawn(move || {
+                    let builder = std::thread::Builder::new().name("gripcore-run".into());
+                    builder.spawn_scoped(scope, move || {
                         while !stop.load(Ordering::Relaxed) {
                             // The lock is held only to take the next run.
                             let next = jobs.lock().ok().and_then(|mut j| j.next());
                             let Some((i, job)) = next else { break };
-                            let Prepared {
+                            let Checked {
                                 params,
                                 warnings,
-                                log,
+                                samples,
                             } = job;
-                            let r = run(&params, log, || !stop.load(Ordering::Relaxed));
+                            let r = match Log::try_with_capacity(samples) {
+                                Ok(log) => Ok(run(&params, log, || !stop.load(Ordering::Relaxed))),
+                                Err(_) => Err(samples),
+                            };
                             if done.send((i, r, warnings)).is_err() {
                                 break;
                             }
                         }
                     })
                 })
+                .filter_map(Result::ok) // a thread that cannot start leaves its runs to the others
                 .collect();
             drop(done);
+            if handles.is_empty() {
+                failure = Some(pyo3::exceptions::PyRuntimeError::new_err(
+                    "simulate_many could not start a worker thread",
+                ));
+                return false;
+            }
             collect(&finished, &mut slots, &stop, progress, &mut failure);
-            // Every worker is joined here, so none can panic past this point.
-            handles
-                .into_iter()
-                .fold(false, |any, h| h.join().is_err() || any)
+            // Every worker is joined here (all of them: a panic in one not joined would
+            // resume at the end of the scope), so none can panic past this point.
+            let failed: Vec<bool> = handles.into_iter().map(|h| h.join().is_err()).collect();
+            failed.contains(&true)
         })
     });
     if let Some(e) = failure {
@@ -489,6 +534,7 @@ fn collect(
         }
         let result = attach(|py| -> PyResult<()> {
             for (i, r, warnings) in arrived.drain(..) {
+                let r = r.map_err(|samples| not_allocated(py, samples, &run_prefix(i, true)))?;
                 let d = output::to_dict(py, r, &warnings)?;
                 if let Some(slot) = slots.get_mut(i) {
                     *slot = Some(d.unbind());

@@ -1,11 +1,13 @@
 //! Core results -> Python: numpy arrays handed over without a copy, metrics, divergence.
 
+use gripcore::sim::log::Log;
 use gripcore::sim::metrics::Metrics;
 use gripcore::Vector6;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::intern;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyString};
 
 use crate::Run;
@@ -39,6 +41,18 @@ fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
+/// The logged columns' names, interned once (in `Log::into_columns` order).
+fn column_keys(py: Python<'_>) -> &[Py<PyString>] {
+    static KEYS: PyOnceLock<Vec<Py<PyString>>> = PyOnceLock::new();
+    KEYS.get_or_init(py, || {
+        Log::default()
+            .into_columns()
+            .iter()
+            .map(|(name, _)| PyString::intern(py, name).unbind())
+            .collect()
+    })
+}
+
 /// The dict `gripcore.simulate` builds its `Result` from. The log's buffers become the
 /// arrays' memory (no copy); the keys are interned once.
 pub fn to_dict<'py>(
@@ -52,8 +66,9 @@ pub fn to_dict<'py>(
     let n = log.len();
     let t = std::mem::take(&mut log.t);
     d.set_item(intern!(py, "t"), t.into_pyarray(py))?;
-    for (name, data) in log.into_columns() {
-        let key = PyString::intern(py, name);
+    let keys = column_keys(py);
+    for ((name, data), key) in log.into_columns().into_iter().zip(keys) {
+        let key = key.bind(py);
         if name == "weights_norm" {
             d.set_item(key, data.into_pyarray(py))?;
         } else {
