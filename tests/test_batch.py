@@ -5,6 +5,7 @@ diverge free their thread; progress reported through a callback, off with
 
 from __future__ import annotations
 
+import importlib
 import sys
 import warnings
 
@@ -14,8 +15,10 @@ import pytest
 import gripcore
 from gripcore import _core
 from gripcore.result import QUANTITIES, Result
-from gripcore.simulate import PROGRESS_MIN_RUNS, _result
+from gripcore.simulate import _result
 from conftest import ARRAY_KEYS
+
+simulate_module = importlib.import_module("gripcore.simulate")  # gripcore.simulate: the function
 
 pytestmark = pytest.mark.filterwarnings("ignore::gripcore.GripcoreWarning")
 
@@ -216,26 +219,34 @@ def test_progress_true_moves_a_bar_to_the_end(fake_tqdm, monkeypatch):
 
 
 def test_progress_false_calls_nothing(fake_tqdm, monkeypatch):
+    monkeypatch.setattr(simulate_module, "PROGRESS_MIN_STEPS", 1)
     calls = spy_core(monkeypatch)
-    gripcore.simulate_many([cfg()] * (PROGRESS_MIN_RUNS + 2), threads=2, progress=False)
+    gripcore.simulate_many([cfg()] * 10, threads=2, progress=False)
     assert fake_tqdm == [] and calls == [{}]
 
 
 def test_progress_by_default_only_for_long_batches(fake_tqdm, monkeypatch):
     calls = spy_core(monkeypatch)
-    gripcore.simulate_many([cfg()] * (PROGRESS_MIN_RUNS - 1), threads=2)
+    batch = [cfg()] * 4  # 50 steps each
+    monkeypatch.setattr(simulate_module, "PROGRESS_MIN_STEPS", 201)
+    gripcore.simulate_many(batch, threads=2)
     assert fake_tqdm == [] and calls == [{}]
-    gripcore.simulate_many([cfg()] * PROGRESS_MIN_RUNS, threads=2)
+    monkeypatch.setattr(simulate_module, "PROGRESS_MIN_STEPS", 200)
+    gripcore.simulate_many(batch, threads=2)
     (bar,) = fake_tqdm
-    assert bar.n == PROGRESS_MIN_RUNS and bar.closed
+    assert bar.n == 4 and bar.closed
     # shown only once the batch has run a while, and not into a pipe
     assert bar.options["delay"] > 0 and bar.options.get("disable", None) is None
+    # a sampled run counts its substeps
+    sampled = cfg(**{"sim.mode": "sampled", "sim.substeps": 4})
+    assert simulate_module._plant_steps(sampled) == pytest.approx(200)
 
 
 def test_without_tqdm_progress_is_off_unless_asked_for(monkeypatch):
     monkeypatch.setitem(sys.modules, "tqdm.auto", None)  # import tqdm.auto fails
+    monkeypatch.setattr(simulate_module, "PROGRESS_MIN_STEPS", 1)
     calls = spy_core(monkeypatch)
-    assert len(gripcore.simulate_many([cfg()] * PROGRESS_MIN_RUNS, threads=2)) == PROGRESS_MIN_RUNS
+    assert len(gripcore.simulate_many([cfg()] * 3, threads=2)) == 3
     assert calls == [{}]
     with pytest.raises(ImportError, match=r"progress=True\) needs tqdm.*gripcore\[sweep\]"):
         gripcore.simulate_many([cfg()], progress=True)

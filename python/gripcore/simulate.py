@@ -162,12 +162,23 @@ def run_many(
     return [_result(out, cfg) for out, cfg in zip(outs, configs)]
 
 
-PROGRESS_MIN_RUNS = 8
-"""``simulate_many(progress=None)`` offers a bar from this many runs on; tqdm shows it
-only once the batch has run for :data:`PROGRESS_DELAY` seconds."""
+PROGRESS_MIN_STEPS = 1_000_000
+"""``simulate_many(progress=None)`` offers a bar for batches of at least this many plant
+RK4 steps in all (about a second of work or more: importing tqdm and making a bar cost
+more than a short batch); tqdm shows it only once the batch has run for
+:data:`PROGRESS_DELAY` seconds."""
 
 PROGRESS_DELAY = 1.0
 """Seconds a batch runs before its automatic progress bar appears."""
+
+
+def _plant_steps(cfg: Config) -> float:
+    """The plant RK4 steps of a run, about (``t_end / dt``, or ``t_end * control_rate *
+    substeps`` in sampled mode)."""
+    s = cfg.sim
+    if s.mode == "sampled":
+        return float(s.t_end * s.control_rate * s.substeps)
+    return float(s.t_end / s.dt)
 
 
 def _in_notebook(cls: Any) -> bool:
@@ -179,19 +190,20 @@ def _in_notebook(cls: Any) -> bool:
     return isinstance(cls, type) and issubclass(cls, notebook_tqdm)
 
 
-def _progress_bar(total: int, progress: Any) -> Any:
-    """The ``tqdm.auto`` bar of a batch of ``total`` runs, or None.
+def _progress_bar(configs: list[Config], progress: Any) -> Any:
+    """The ``tqdm.auto`` bar of a batch, or None.
 
     ``progress=False``: none. ``True``: always, in a notebook or on stderr (an error
-    without tqdm). ``None`` (automatic): from :data:`PROGRESS_MIN_RUNS` runs, if tqdm is
-    installed, shown once the batch has run :data:`PROGRESS_DELAY` s, and on stderr
-    only when it is a terminal (logs and pipes get no bar lines)."""
+    without tqdm). ``None`` (automatic): for :data:`PROGRESS_MIN_STEPS` plant steps or
+    more, if tqdm is installed, shown once the batch has run :data:`PROGRESS_DELAY` s,
+    and on stderr only when it is a terminal (logs and pipes get no bar lines)."""
     if progress is not None and not isinstance(progress, (bool, np.bool_)):
         raise TypeError(f"progress must be True, False or None, got {progress!r}")
     if progress is not None and not progress:
         return None
-    if progress is None and total < PROGRESS_MIN_RUNS:
+    if progress is None and sum(map(_plant_steps, configs)) < PROGRESS_MIN_STEPS:
         return None
+    total = len(configs)
     try:
         from tqdm.auto import tqdm
     except ImportError:
@@ -232,9 +244,9 @@ def simulate_many(
             ``.divergence`` set and its partial log.
         progress: a ``tqdm.auto`` progress bar of finished runs (a widget in Jupyter, a
             text bar on stderr elsewhere), updated about every 20 ms without slowing the
-            runs. ``None`` (default): on for batches of 8 runs or more, shown once the
-            batch has run for a second, on stderr only when it is a terminal, and off
-            without tqdm. ``True``: always shown (needs tqdm, in the ``sweep`` extra:
+            runs. ``None`` (default): on for batches of a million plant steps or more
+            (500 runs of paper Case 2, say), shown once the batch has run for a
+            second, on stderr only when it is a terminal, and off without tqdm. ``True``: always shown (needs tqdm, in the ``sweep`` extra:
             ``pip install 'gripcore[sweep]'``; without it an ``ImportError``).
             ``False``: none.
 
@@ -249,7 +261,7 @@ def simulate_many(
     if on_error not in ON_ERROR:
         raise ValueError(f"on_error must be 'raise' or 'return', got {on_error!r}")
     configs = _configs(cfgs)
-    bar = _progress_bar(len(configs), progress)
+    bar = _progress_bar(configs, progress)
     if bar is None:
         results = run_many(configs, threads)
     else:
