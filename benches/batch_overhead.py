@@ -42,10 +42,13 @@ def case2(kind: str, t_end: float = 2.0) -> gripcore.Config:
 
 
 def timed(f) -> tuple[float, float]:
-    """(wall, this thread's CPU) seconds of one call."""
+    """(wall, this thread's CPU) seconds of one call; the results are freed after the
+    clock stops (freeing is the caller's cost, whenever it drops them)."""
     w, c = time.perf_counter(), time.thread_time()
-    f()
-    return time.perf_counter() - w, time.thread_time() - c
+    out = f()
+    t = time.perf_counter() - w, time.thread_time() - c
+    del out
+    return t
 
 
 def rounds_of(fns: dict[str, object], rounds: int) -> dict[str, list[tuple[float, float]]]:

@@ -17,7 +17,7 @@ mod tick;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Mutex, OnceLock};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use gripcore::error::ConfigErrors;
 use gripcore::sim::log::Log;
@@ -434,13 +434,17 @@ fn run_batch<'py>(
     let stop = AtomicBool::new(false);
     let mut slots: Vec<Option<Py<PyDict>>> = std::iter::repeat_with(|| None).take(n).collect();
     let mut failure: Option<PyErr> = None;
+    // Workers leave finished runs in `outbox`; `alive` only tells, by its senders all
+    // being dropped, that every worker is done. The calling thread wakes every POLL, not
+    // at every run.
+    let outbox: Mutex<Vec<Finished>> = Mutex::new(Vec::with_capacity(n));
     let panicked = py.detach(|| {
         std::thread::scope(|scope| {
-            let (done, finished) = mpsc::channel::<Finished>();
+            let (alive, all_done) = mpsc::channel::<()>();
             let handles: Vec<_> = (0..workers)
                 .map(|_| {
-                    let done = done.clone();
-                    let (jobs, stop) = (&jobs, &stop);
+                    let alive = alive.clone();
+                    let (jobs, stop, outbox) = (&jobs, &stop, &outbox);
                     let builder = std::thread::Builder::new().name("gripcore-run".into());
                     builder.spawn_scoped(scope, move || {
                         while !stop.load(Ordering::Relaxed) {
@@ -456,22 +460,31 @@ fn run_batch<'py>(
                                 Ok(log) => Ok(run(&params, log, || !stop.load(Ordering::Relaxed))),
                                 Err(_) => Err(samples),
                             };
-                            if done.send((i, r, warnings)).is_err() {
-                                break;
+                            match outbox.lock() {
+                                Ok(mut o) => o.push((i, r, warnings)),
+                                Err(_) => break,
                             }
                         }
+                        drop(alive);
                     })
                 })
                 .filter_map(Result::ok) // a thread that cannot start leaves its runs to the others
                 .collect();
-            drop(done);
+            drop(alive);
             if handles.is_empty() {
                 failure = Some(pyo3::exceptions::PyRuntimeError::new_err(
                     "simulate_many could not start a worker thread",
                 ));
                 return false;
             }
-            collect(&finished, &mut slots, &stop, progress, &mut failure);
+            collect(
+                &all_done,
+                &outbox,
+                &mut slots,
+                &stop,
+                progress,
+                &mut failure,
+            );
             // Every worker is joined here (all of them: a panic in one not joined would
             // resume at the end of the scope), so none can panic past this point.
             let failed: Vec<bool> = handles.into_iter().map(|h| h.join().is_err()).collect();
@@ -496,44 +509,38 @@ fn run_batch<'py>(
         .collect()
 }
 
-/// The calling thread's side of a batch, until every worker is done: each finished run
-/// into its slot's dict (the GIL taken once for all that have arrived), and every
-/// [`POLL`] Ctrl-C checked and `progress` called with the count if it changed. The first
-/// error (an interrupt, or one the callback raised) stops the batch: the runs in flight
-/// stop at their next poll, no other starts, and their outputs are dropped.
+/// The calling thread's side of a batch, until every worker is done (`all_done`
+/// disconnects): every [`POLL`], the runs finished since into their slots' dicts (the
+/// GIL taken once for them all), Ctrl-C checked and `progress` called with the count if it
+/// changed. The first error (an interrupt, or one the callback raised) stops the batch:
+/// the runs in flight stop at their next poll, no other starts, and their outputs are
+/// dropped.
 fn collect(
-    finished: &mpsc::Receiver<Finished>,
+    all_done: &mpsc::Receiver<()>,
+    outbox: &Mutex<Vec<Finished>>,
     slots: &mut [Option<Py<PyDict>>],
     stop: &AtomicBool,
     progress: Option<&Py<PyAny>>,
     failure: &mut Option<PyErr>,
 ) {
     let (mut count, mut reported) = (0usize, 0usize);
-    let mut arrived: Vec<Finished> = Vec::new();
-    let mut polled = Instant::now();
     loop {
-        let over = match finished.recv_timeout(POLL.saturating_sub(polled.elapsed())) {
-            Ok(f) => {
-                arrived.push(f);
-                arrived.extend(finished.try_iter());
-                false
-            }
-            Err(RecvTimeoutError::Timeout) => false,
-            Err(RecvTimeoutError::Disconnected) => true,
+        let over = matches!(
+            all_done.recv_timeout(POLL),
+            Err(RecvTimeoutError::Disconnected)
+        );
+        let arrived = match outbox.lock() {
+            Ok(mut o) => std::mem::take(&mut *o),
+            Err(_) => Vec::new(), // a worker panicked holding it: reported when joined
         };
         if failure.is_some() {
-            arrived.clear();
             if over {
                 return;
             }
             continue;
         }
-        let tick = over || polled.elapsed() >= POLL;
-        if arrived.is_empty() && !tick {
-            continue;
-        }
         let result = attach(|py| -> PyResult<()> {
-            for (i, r, warnings) in arrived.drain(..) {
+            for (i, r, warnings) in arrived {
                 let r = r.map_err(|samples| not_allocated(py, samples, &run_prefix(i, true)))?;
                 let d = output::to_dict(py, r, &warnings)?;
                 if let Some(slot) = slots.get_mut(i) {
@@ -541,15 +548,13 @@ fn collect(
                 }
                 count += 1;
             }
-            if tick {
-                if !over {
-                    py.check_signals()?;
-                }
-                if let Some(p) = progress {
-                    if count != reported {
-                        reported = count;
-                        p.call1(py, (count,))?;
-                    }
+            if !over {
+                py.check_signals()?;
+            }
+            if let Some(p) = progress {
+                if count != reported {
+                    reported = count;
+                    p.call1(py, (count,))?;
                 }
             }
             Ok(())
@@ -560,9 +565,6 @@ fn collect(
         }
         if over {
             return;
-        }
-        if tick {
-            polled = Instant::now();
         }
     }
 }
