@@ -266,3 +266,30 @@ def test_a_bar_that_raises_stops_the_batch_and_is_closed(fake_tqdm, monkeypatch)
     with pytest.raises(KeyboardInterrupt):
         gripcore.simulate_many([cfg(), long, long], threads=2, progress=True)
     assert fake_tqdm[0].closed
+
+
+def test_a_batch_of_configs_sharing_sections_reads_each_as_its_dict():
+    """Configs made by ``replace`` share the sections (and rows of ``B``) they did not
+    change; the core reads each shared object once per batch. Every run must still be
+    the run of its own values: compared with its ``to_core()`` dict run alone."""
+    base = gripcore.presets.paper_case2("critic").replace("sim.t_end", 0.05)
+    B = [list(row) for row in base.controller.B]
+    B2 = [row[:] for row in B]
+    B2[3][7] = 0.5
+    cfgs = [
+        base,
+        base.replace("controller.Kv", 31.0),
+        base.replace("controller.B", B2),
+        base.replace_many({"controller.B": B2, "friction.fc": 0.8}),
+        base.replace("friction.fc", 0.8),
+        base,
+        base.replace("controller.B", B),
+    ]
+    assert cfgs[1].friction is base.friction  # they do share
+    batch = _core.simulate_many(cfgs, 2)
+    for c, got in zip(cfgs, batch):
+        want = _core.simulate(c.to_core())
+        for key in ("q", "tau", "f_hat", "weights_norm"):
+            assert bits(got[key]) == bits(want[key]), key
+    assert not np.array_equal(batch[0]["tau"], batch[2]["tau"])
+    assert not np.array_equal(batch[2]["tau"], batch[3]["tau"])

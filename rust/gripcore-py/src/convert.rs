@@ -380,12 +380,13 @@ mod fast {
 
     /// What a batch has read, by the identity of the Python objects: a Config's sections
     /// are immutable, and the configs `replace` makes share every section (and every row
-    /// of `B`) they do not change, so each distinct one is read once. Valid while the
-    /// objects are alive (the batch holds them).
+    /// of `B`) they do not change, so each distinct one is read once. The memo holds the
+    /// objects it has read, so none of them can be freed and its address reused by
+    /// another while it is kept.
     #[derive(Default)]
     pub struct Memo {
-        sections: Vec<Option<(usize, Config)>>,
-        rows: [Option<(usize, Row)>; gripcore::AXES],
+        sections: Vec<Option<(Py<PyAny>, Config)>>,
+        rows: [Option<(Py<PyAny>, Row)>; gripcore::AXES],
     }
 
     fn names(py: Python<'_>) -> &Names {
@@ -453,15 +454,11 @@ mod fast {
     /// One row of `B`: from the memo if it is the same tuple (immutable, unlike a list)
     /// as the last row `i` read.
     fn row(v: &Bound<'_, PyAny>, i: usize, memo: &mut Memo) -> Option<Row> {
-        // 0 is no object's address: a list is never looked up nor kept.
-        let id = if v.is_exact_instance_of::<PyTuple>() {
-            v.as_ptr() as usize
-        } else {
-            0
-        };
-        let known = memo.rows.get(i).copied().flatten();
-        if let Some((_, r)) = known.filter(|(seen, _)| id != 0 && *seen == id) {
-            return Some(r);
+        // A list is never looked up nor kept.
+        let tuple = v.is_exact_instance_of::<PyTuple>();
+        let known = memo.rows.get(i).and_then(|m| m.as_ref());
+        if let Some((_, r)) = known.filter(|(seen, _)| tuple && seen.as_ptr() == v.as_ptr()) {
+            return Some(*r);
         }
         let mut out = [0.0; INPUTS];
         let ok = each(v, INPUTS, |j, x| match (number(x), out.get_mut(j)) {
@@ -471,8 +468,8 @@ mod fast {
             }
             _ => false,
         });
-        if let (true, true, Some(slot)) = (ok, id != 0, memo.rows.get_mut(i)) {
-            *slot = Some((id, out));
+        if let (true, true, Some(slot)) = (ok, tuple, memo.rows.get_mut(i)) {
+            *slot = Some((v.clone().unbind(), out));
         }
         ok.then_some(out)
     }
@@ -605,12 +602,12 @@ mod fast {
         let dict_name = pyo3::intern!(py, "__dict__");
         let mut c = Config::default();
         let names = names(py);
-        memo.sections.resize(names.len(), None);
+        memo.sections.resize_with(names.len(), || None);
         for (index, (name, fields)) in names.iter().enumerate() {
             let section_obj = cfg.getattr(name.bind(py)).ok()?;
-            let id = section_obj.as_ptr() as usize;
             let known = memo.sections.get(index).and_then(|m| m.as_ref());
-            if let Some((_, from)) = known.filter(|(seen, _)| *seen == id) {
+            if let Some((_, from)) = known.filter(|(seen, _)| seen.as_ptr() == section_obj.as_ptr())
+            {
                 if copy_section(&mut c, from, index) {
                     continue;
                 }
@@ -620,7 +617,7 @@ mod fast {
                 return None;
             }
             if let Some(slot) = memo.sections.get_mut(index) {
-                *slot = Some((id, c));
+                *slot = Some((section_obj.unbind(), c));
             }
         }
         Some(c)
