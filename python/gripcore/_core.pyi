@@ -1,9 +1,11 @@
 """Type stub of the native module ``gripcore._core`` (the Rust core, via PyO3)."""
 
-from typing import Any, Literal, TypedDict
+from typing import Any, Callable, Literal, TypedDict
 
 import numpy as np
 import numpy.typing as npt
+
+from .config import Config
 
 __version__: str
 
@@ -98,8 +100,9 @@ def validate(cfg: dict[str, Any]) -> None:
             cross-field rules).
     """
 
-def simulate(cfg: dict[str, Any]) -> SimOutput:
-    """Run one simulation of a ``Config.to_core()`` dict. The GIL is released for the run;
+def simulate(cfg: dict[str, Any] | Config) -> SimOutput:
+    """Run one simulation of a ``Config.to_core()`` dict or of a :class:`Config` (whose
+    sections the core reads as they are stored). The GIL is released for the run;
     Ctrl-C raises ``KeyboardInterrupt``. ``divergence`` is ``None`` unless the state stopped
     being finite (or left its bound), in which case the log ends at the last good sample.
 
@@ -108,16 +111,24 @@ def simulate(cfg: dict[str, Any]) -> SimOutput:
     """
 
 def simulate_many(
-    cfgs: list[dict[str, Any]] | tuple[dict[str, Any], ...], threads: int | None = None
+    cfgs: list[dict[str, Any] | Config] | tuple[dict[str, Any] | Config, ...],
+    threads: int | None = None,
+    progress: Callable[[int], object] | None = None,
 ) -> list[SimOutput]:
     """Run several simulations in parallel on ``threads`` worker threads (``None``: one
     per core; never more threads than runs), the GIL released; one output dict per input,
     in order, each identical to :func:`simulate` of the same config. Every config is
-    validated, and every log checked against the memory available and allocated, before
-    the first run.
+    validated (the core's checks on the worker threads for 64 configs or more), and every
+    log checked against the memory available, before the first run; each worker takes
+    the next run when it is free and allocates its log, and the calling thread turns the
+    finished runs into their dicts while the others run. ``progress``, if given, is
+    called on the calling thread with the number of finished runs (increasing, ending at
+    the number of runs) about every 20 ms; an exception it raises stops the batch and
+    is raised.
 
     Raises:
-        TypeError: ``cfgs`` is not a list (or tuple) of configs.
+        TypeError: ``cfgs`` is not a list (or tuple) of configs, or ``progress`` is not
+            callable.
         ConfigError: an invalid config (the message names its index, ``configs[1]: ...``),
             logs that do not fit in memory (naming ``sim.log_every``), or ``threads`` not
             a positive integer (``True`` is not one).
