@@ -9,7 +9,12 @@ falls on both sides of every ratio):
 2. the main thread's CPU time per run of a batch (``time.thread_time``): the serial part
    under the GIL (conversion, validation, output arrays, ``Result``), which does not
    depend on how loaded the machine is;
-3. the same batch of 2 s runs on 1 and on 2 threads: wall time per run and the speed-up.
+3. the same batch of 2 s runs on 1 and on 2 threads: wall time per run and the speed-up;
+   beside it (Linux) the speed-up the threads' own CPU times give, which another
+   process's load changes much less: the 1-thread worker's CPU time over (half the two
+   2-thread workers' together, plus one run's time for the last run of one of them, plus
+   all of the calling thread's CPU, counted as if none of it overlapped the runs): a
+   lower bound of the speed-up on two free cores.
 
     python benches/batch_overhead.py                  # 64 and 1,024 runs, pd and critic
     python benches/batch_overhead.py --runs 64 --rounds 5 --kinds pd
@@ -22,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import inspect
+import threading
 import os
 import statistics
 import time
@@ -35,6 +41,65 @@ def many(batch: list, threads: int) -> list:
     if "progress" in inspect.signature(gripcore.simulate_many).parameters:
         return gripcore.simulate_many(batch, threads=threads, progress=False)
     return gripcore.simulate_many(batch, threads=threads)
+
+
+class WorkerCPU:
+    """CPU time of the batch's worker threads (named ``gripcore-run``), read from
+    /proc/self/task/*/schedstat every 2 ms while a call runs (Linux; empty elsewhere)."""
+
+    def __init__(self) -> None:
+        self.ns: dict[str, int] = {}
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, daemon=True)
+
+    def _watch(self) -> None:
+        while not self._stop.is_set():
+            try:
+                tids = os.listdir("/proc/self/task")
+            except OSError:
+                return
+            for tid in tids:
+                try:
+                    with open(f"/proc/self/task/{tid}/comm") as f:
+                        if f.read().strip() != "gripcore-run":
+                            continue
+                    with open(f"/proc/self/task/{tid}/schedstat") as f:
+                        self.ns[tid] = int(f.read().split()[0])
+                except (OSError, ValueError, IndexError):
+                    pass
+            time.sleep(0.002)
+
+    def __enter__(self) -> WorkerCPU:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+
+def cpu_speedup(batch: list, rounds: int) -> float | None:
+    """The lower bound of the 2-thread speed-up from the threads' CPU times (median of
+    ``rounds``), or None where the worker threads' times cannot be read."""
+    est = []
+    for _ in range(rounds):
+        parts = {}
+        for threads in (1, 2):
+            with WorkerCPU() as w:
+                c = time.thread_time()
+                out = many(batch, threads)
+                main = time.thread_time() - c
+            del out
+            parts[threads] = (sorted(w.ns.values()), main)
+        (one, _), (two, main2) = parts[1], parts[2]
+        if len(one) != 1 or len(two) != 2:
+            return None
+        # On two free cores the workers, each taking the next run when free, split the
+        # work evenly but for the last run (at worst one run's time of one idle worker);
+        # the calling thread's CPU is counted as if it never overlapped the runs.
+        last = one[0] / len(batch)
+        est.append(one[0] / (sum(two) / 2 + last + main2 * 1e9))
+    return statistics.median(est)
 
 
 def case2(kind: str, t_end: float = 2.0) -> gripcore.Config:
@@ -95,7 +160,7 @@ def main() -> None:
 
     print("\n2./3. batches of 2 s runs: per run, 1 and 2 threads (main thread's CPU per run)")
     print(f"{'kind':>7} {'runs':>6} {'1 thread':>10} {'2 threads':>10} {'speed-up':>9} "
-          f"{'main CPU/run':>13} {'batch/single':>13} {'load':>5}")
+          f"{'by CPU':>7} {'main CPU/run':>13} {'batch/single':>13} {'load':>5}")
     for kind in args.kinds:
         one = case2(kind)
         for n in args.runs:
@@ -109,8 +174,10 @@ def main() -> None:
             cpu = med(res["2"], 1) / n
             speedups = [a[0] / b[0] for a, b in zip(res["1"], res["2"])]
             single = med(res["single"])
+            by_cpu = cpu_speedup(batch, args.rounds)
+            shown = "-" if by_cpu is None else f"{by_cpu:.2f}x"
             print(f"{kind:>7} {n:>6} {t1 * 1e3:>7.3f} ms {t2 * 1e3:>7.3f} ms "
-                  f"{statistics.median(speedups):>8.2f}x {cpu * 1e6:>10.1f} us "
+                  f"{statistics.median(speedups):>8.2f}x {shown:>7} {cpu * 1e6:>10.1f} us "
                   f"{t1 / single:>12.2f}x {os.getloadavg()[0]:>5.2f}")
 
 
