@@ -298,13 +298,43 @@ fn config_from_dict(cfg: &Bound<'_, PyAny>) -> (Config, Vec<Violation>) {
     (c, errors)
 }
 
-/// A dict, converted and validated by the core: the run's parameters, or every
-/// violation (of the dict's shape first, then of the core's rules).
-pub fn params_from_dict(
+/// A config, converted (not yet validated): a nested dict, or a `gripcore.Config` (any
+/// object with a `to_core()` method), whose sections are read as they are stored (a
+/// `None` of a derived field is the core's "derive it", as `to_core` spells it out), and
+/// that falls back to `to_core()` if they are not plainly readable.
+pub fn config_from(cfg: &Bound<'_, PyAny>, memo: &mut Memo) -> PyResult<(Config, Vec<Violation>)> {
+    if let Ok(dict) = cfg.cast::<PyDict>() {
+        return Ok(read_dict(dict, memo));
+    }
+    let py = cfg.py();
+    let to_core = pyo3::intern!(py, "to_core");
+    if !cfg.hasattr(to_core)? {
+        return Ok(config_from_dict(cfg));
+    }
+    if let Some(c) = fast::config_object(cfg, memo) {
+        return Ok((c, Vec::new()));
+    }
+    Ok(config_from_dict(&cfg.call_method0(to_core)?))
+}
+
+pub use fast::Memo;
+
+/// A dict read by the fast path when every key and value is plain, else by the path that
+/// reports every violation (in the dict's order).
+fn read_dict(dict: &Bound<'_, PyDict>, memo: &mut Memo) -> (Config, Vec<Violation>) {
+    match fast::config_dict(dict, memo) {
+        Some(c) => (c, Vec::new()),
+        None => config_from_dict(dict.as_any()),
+    }
+}
+
+/// Converted parameters: the run's parameters, or every violation (of the dict's shape
+/// first, then of the core's rules).
+pub fn params_from_config(
     py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
+    c: &Config,
+    mut errors: Vec<Violation>,
 ) -> PyResult<Result<Params, Vec<Violation>>> {
-    let (c, mut errors) = config_from_dict(cfg);
     match c.validate() {
         Ok(p) if errors.is_empty() => Ok(Ok(p)),
         Ok(_) => Ok(Err(errors)),
@@ -314,3 +344,23 @@ pub fn params_from_dict(
         }
     }
 }
+
+/// A dict, converted and validated by the core: the run's parameters, or every violation
+/// (of the dict's shape first, then of the core's rules).
+pub fn params_from_dict(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+) -> PyResult<Result<Params, Vec<Violation>>> {
+    let (c, errors) = match cfg.cast::<PyDict>() {
+        Ok(dict) => read_dict(dict, &mut Memo::default()),
+        Err(_) => config_from_dict(cfg),
+    };
+    params_from_config(py, &c, errors)
+}
+
+/// The fast path: the schema's fields looked up by interned name (no key is converted to
+/// Rust, no path formatted, no error built), each value read only if it is plainly of its
+/// kind (a float, an int, a list or tuple of them, a str word). `None` as soon as anything
+/// is not: the caller then reads the dict again on the reporting path, so the errors are
+/// exactly that path's. When it succeeds, the config is the one that path reads.
+mod fast;

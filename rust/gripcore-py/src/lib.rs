@@ -8,6 +8,7 @@ mod command;
 mod controller;
 mod convert;
 mod errors;
+mod many;
 mod memory;
 mod output;
 mod plant;
@@ -15,15 +16,14 @@ mod schema;
 mod tick;
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::OnceLock;
-use std::time::Duration;
 
+use gripcore::error::ConfigErrors;
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, Params};
+use gripcore::Config;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
-use rayon::prelude::*;
 
 use errors::{config_error, ConfigError, Violation};
 
@@ -34,8 +34,8 @@ pub struct Run {
 }
 
 /// Run validated parameters into their preallocated log, with no Python object in sight
-/// (so it runs with the GIL released and on rayon's threads).
-fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
+/// (so it runs with the GIL released and on a batch's worker threads).
+pub(crate) fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
     let outcome = gripcore::sim::run(params, &mut log, keep_going);
     Run { log, outcome }
 }
@@ -49,19 +49,23 @@ static EXITING: AtomicBool = AtomicBool::new(false);
 /// starts from an `atexit` hook may still poll, the interpreter being alive around it.
 static EXIT_THREAD: OnceLock<std::thread::ThreadId> = OnceLock::new();
 
-/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
-/// `Some(err)` to stop with that error. Once the interpreter is shutting down, a run in
-/// any other thread never attaches again: its thread parks for good (the process is
-/// exiting; returning would make the run re-attach to a finalized interpreter).
-fn poll_signals() -> Option<PyErr> {
+/// Run `f` with the GIL, from a thread that released it. Once the interpreter is shutting
+/// down, a run in any other thread never attaches again: its thread parks for good (the
+/// process is exiting; returning would make the run re-attach to a finalized interpreter).
+pub(crate) fn attach<R>(f: impl FnOnce(Python<'_>) -> R) -> R {
     if EXITING.load(Ordering::Acquire) && EXIT_THREAD.get() != Some(&std::thread::current().id()) {
         park_forever();
     }
-    match Python::try_attach(|py| py.check_signals()) {
-        Some(Ok(())) => None,
-        Some(Err(e)) => Some(e),
+    match Python::try_attach(f) {
+        Some(r) => r,
         None => park_forever(),
     }
+}
+
+/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
+/// `Some(err)` to stop with that error (see [`attach`] for a shutting-down interpreter).
+fn poll_signals() -> Option<PyErr> {
+    attach(|py| py.check_signals()).err()
 }
 
 /// Never return (the interpreter is gone or going; the process exits around us).
@@ -80,7 +84,7 @@ fn _at_exit() {
 }
 
 /// A validated run: parameters, the warnings they deserve, and the size of its log.
-struct Checked {
+pub(crate) struct Checked {
     params: Params,
     warnings: Vec<String>,
     samples: usize,
@@ -91,6 +95,22 @@ struct Prepared {
     params: Params,
     warnings: Vec<String>,
     log: Log,
+}
+
+/// The core's checks of a converted config (no Python involved: they run on the batch's
+/// threads): parameters, warnings and log size, or the core's violations.
+#[allow(clippy::result_large_err)] // as `Config::validate`: no heap, kept inline
+fn validate_config(c: &Config) -> Result<Checked, ConfigErrors> {
+    let params = c.validate()?;
+    let warnings = gripcore::sim::warnings::warnings(&params)
+        .map(|w| w.to_string())
+        .collect();
+    let samples = params.sim().log_len();
+    Ok(Checked {
+        params,
+        warnings,
+        samples,
+    })
 }
 
 /// The `ConfigError` for logs that do not fit: it names `sim.log_every` and the size.
@@ -108,41 +128,57 @@ fn too_large(py: Python<'_>, what: &str, bytes: f64, limit: &str, prefix: &str) 
     )
 }
 
-/// Validate a config dict into core parameters; every violation is reported, prefixed by
-/// `prefix` (`configs[3]: `).
+/// Validate a config (a dict, or a `gripcore.Config`) into core parameters; every
+/// violation is reported, prefixed by `prefix` (`configs[3]: `).
 fn check(py: Python<'_>, cfg: &Bound<'_, PyAny>, prefix: &str) -> PyResult<Checked> {
-    let params = convert::params_from_dict(py, cfg)?
-        .map_err(|violations| config_error(py, &violations, prefix))?;
-    let warnings = gripcore::sim::warnings::warnings(&params)
-        .map(|w| w.to_string())
-        .collect();
-    let samples = params.sim().log_len();
-    Ok(Checked {
-        params,
-        warnings,
-        samples,
-    })
+    let (c, errors) = convert::config_from(cfg, &mut convert::Memo::default())?;
+    if !errors.is_empty() {
+        return Err(shape_error(py, &c, errors, prefix));
+    }
+    validate_config(&c).map_err(|core| core_error(py, &core, Vec::new(), prefix))
+}
+
+/// The error of a config whose dict is misshapen: those violations, then the core's.
+fn shape_error(py: Python<'_>, c: &Config, errors: Vec<Violation>, prefix: &str) -> PyErr {
+    match c.validate() {
+        Ok(_) => config_error(py, &errors, prefix),
+        Err(core) => core_error(py, &core, errors, prefix),
+    }
+}
+
+/// The error of the core's violations (after `errors`, the dict's own).
+fn core_error(
+    py: Python<'_>,
+    core: &ConfigErrors,
+    mut errors: Vec<Violation>,
+    prefix: &str,
+) -> PyErr {
+    match errors::from_core(py, core, &mut errors) {
+        Ok(()) => config_error(py, &errors, prefix),
+        Err(e) => e,
+    }
+}
+
+/// The prefix that names run `i` of a batch in an error (`configs[3]: `).
+pub(crate) fn run_prefix(i: usize, batch: bool) -> String {
+    if batch {
+        format!("configs[{i}]: ")
+    } else {
+        String::new()
+    }
 }
 
 /// Check the logs of `runs` (all allocated at once) against the machine's available
-/// memory, then allocate each; an error names the run (`configs[i]: `) whose log does not
-/// fit, or the batch.
-fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Prepared>> {
-    let prefix = |i: usize| {
-        if batch {
-            format!("configs[{i}]: ")
-        } else {
-            String::new()
-        }
-    };
+/// memory; an error names the run (`configs[i]: `) whose log does not fit, or the batch.
+fn check_memory(py: Python<'_>, runs: &[Checked], batch: bool) -> PyResult<()> {
     if let Some(available) = memory::available_bytes() {
         let limit = format!("the {:.3} GB of memory available", available / 1e9);
         let mut total = 0.0;
         for (i, r) in runs.iter().enumerate() {
             let bytes = Log::bytes_for(r.samples);
-            let what = format!("its log of {} samples", r.samples);
             if bytes > available {
-                return Err(too_large(py, &what, bytes, &limit, &prefix(i)));
+                let what = format!("its log of {} samples", r.samples);
+                return Err(too_large(py, &what, bytes, &limit, &run_prefix(i, batch)));
             }
             total += bytes;
         }
@@ -151,13 +187,29 @@ fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Pre
             return Err(too_large(py, &what, total, &limit, ""));
         }
     }
+    Ok(())
+}
+
+/// The error for a log of `samples` that could not be allocated.
+pub(crate) fn not_allocated(py: Python<'_>, samples: usize, prefix: &str) -> PyErr {
+    let what = format!("its log of {samples} samples");
+    too_large(
+        py,
+        &what,
+        Log::bytes_for(samples),
+        "can be allocated",
+        prefix,
+    )
+}
+
+/// Check the logs of `runs` against the available memory, then allocate each.
+fn allocate(py: Python<'_>, runs: Vec<Checked>, batch: bool) -> PyResult<Vec<Prepared>> {
+    check_memory(py, &runs, batch)?;
     let mut out = Vec::with_capacity(runs.len());
     for (i, r) in runs.into_iter().enumerate() {
         let n = r.samples;
-        let log = Log::try_with_capacity(n).map_err(|_| {
-            let what = format!("its log of {n} samples");
-            too_large(py, &what, Log::bytes_for(n), "can be allocated", &prefix(i))
-        })?;
+        let log =
+            Log::try_with_capacity(n).map_err(|_| not_allocated(py, n, &run_prefix(i, batch)))?;
         out.push(Prepared {
             params: r.params,
             warnings: r.warnings,
@@ -176,6 +228,7 @@ fn prepare(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<Prepared> {
 }
 
 /// Run one simulation. The GIL is released for the run; Ctrl-C is polled while it goes.
+/// `cfg` is a core dict (`Config.to_core()`) or a `gripcore.Config`.
 #[pyfunction]
 fn simulate<'py>(py: Python<'py>, cfg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let Prepared {
@@ -226,15 +279,23 @@ fn worker_count(threads: Option<&Bound<'_, PyAny>>, runs: usize) -> PyResult<usi
     Ok(asked.unwrap_or(cores).min(runs.max(1)))
 }
 
-/// Run many simulations in parallel on rayon's threads, the GIL released; results in
-/// input order, each identical to a single `simulate` of the same config. At most one
-/// thread per run (and per core, unless `threads` asks for more).
+/// Run many simulations in parallel, the GIL released; results in input order, each
+/// identical to a single `simulate` of the same config. At most one worker thread per run
+/// (and per core, unless `threads` asks for more); each takes the next run when it is
+/// free, so a run that ends early (or diverges) frees its thread at once. `cfgs` are core
+/// dicts (`Config.to_core()`) or `gripcore.Config`s. The configs are converted under the
+/// GIL, checked by the core on the workers' threads (every violation reported before any
+/// run), and each finished run's arrays are handed to numpy by the calling thread while
+/// the others still run. `progress`, if given, is called with the number of finished runs
+/// (increasing, ending at the number of runs) about every 20 ms while runs finish; an
+/// exception it raises stops the batch and is raised.
 #[pyfunction]
-#[pyo3(signature = (cfgs, threads=None))]
+#[pyo3(signature = (cfgs, threads=None, progress=None))]
 fn simulate_many<'py>(
     py: Python<'py>,
     cfgs: &Bound<'py, PyAny>,
     threads: Option<&Bound<'py, PyAny>>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     if !cfgs.is_instance_of::<PyList>() && !cfgs.is_instance_of::<PyTuple>() {
         return Err(pyo3::exceptions::PyTypeError::new_err(format!(
@@ -244,62 +305,55 @@ fn simulate_many<'py>(
     }
     let cfgs: Vec<Bound<'py, PyAny>> = cfgs.extract()?;
     let workers = worker_count(threads, cfgs.len())?;
-    let mut checked = Vec::with_capacity(cfgs.len());
+    let progress = match progress {
+        Some(p) if p.is_none() => None,
+        Some(p) if p.is_callable() => Some(p.clone().unbind()),
+        Some(p) => {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "progress must be a callable taking the number of finished runs, or None, got {}",
+                p.get_type().name()?
+            )))
+        }
+        None => None,
+    };
+    // Python objects are read under the GIL; the first misshapen config is reported at once.
+    let mut configs = Vec::with_capacity(cfgs.len());
+    let mut memo = convert::Memo::default();
     for (i, c) in cfgs.iter().enumerate() {
-        checked.push(check(py, c, &format!("configs[{i}]: "))?);
+        let (config, errors) = convert::config_from(c, &mut memo)?;
+        if !errors.is_empty() {
+            return Err(shape_error(py, &config, errors, &format!("configs[{i}]: ")));
+        }
+        configs.push(config);
     }
-    let all = allocate(py, checked, true)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(workers)
-        .build()
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    let stop = AtomicBool::new(false);
-    let mut interrupt: Option<PyErr> = None;
-    let runs = py.detach(|| {
-        std::thread::scope(|scope| {
-            let (done, finished) = mpsc::channel();
-            let (pool, stop) = (&pool, &stop);
-            let worker = scope.spawn(move || {
-                let runs = pool.install(|| {
-                    all.into_par_iter()
-                        .map(
-                            |Prepared {
-                                 params,
-                                 warnings,
-                                 log,
-                             }| {
-                                (
-                                    run(&params, log, || !stop.load(Ordering::Relaxed)),
-                                    warnings,
-                                )
-                            },
-                        )
-                        .collect::<Vec<_>>()
-                });
-                // The receiver may be gone only if the caller stopped waiting; nothing to do then.
-                let _ = done.send(());
-                runs
-            });
-            // Wake at once when the batch is done; every 20 ms otherwise, to poll Ctrl-C.
-            while let Err(RecvTimeoutError::Timeout) =
-                finished.recv_timeout(Duration::from_millis(20))
-            {
-                if let Some(e) = poll_signals() {
-                    interrupt = Some(e);
-                    stop.store(true, Ordering::Relaxed);
-                }
+    drop(cfgs);
+    // The core's checks need no Python: on the workers' threads for a large batch.
+    let check_workers = if configs.len() >= many::PARALLEL_CHECKS {
+        workers
+    } else {
+        1
+    };
+    let checked = py
+        .detach(|| many::par_map(check_workers, &configs, validate_config))
+        .ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("a batch worker thread failed"))?;
+    let mut valid = Vec::with_capacity(checked.len());
+    for (i, r) in checked.into_iter().enumerate() {
+        match r {
+            Ok(c) => valid.push(c),
+            Err(core) => {
+                return Err(core_error(
+                    py,
+                    &core,
+                    Vec::new(),
+                    &format!("configs[{i}]: "),
+                ))
             }
-            worker.join()
-        })
-    });
-    if let Some(e) = interrupt {
-        return Err(e);
+        }
     }
-    let runs = runs
-        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("a batch worker thread failed"))?;
-    runs.into_iter()
-        .map(|(r, w)| output::to_dict(py, r, &w))
-        .collect()
+    // Every log is checked against the memory before any run; each worker allocates the
+    // log of the run it takes (its pages are first touched there, in parallel).
+    check_memory(py, &valid, true)?;
+    many::run_batch(py, valid, workers, progress.as_ref())
 }
 
 /// The time grid and log a config gives, without running it: `steps`, `period` (s),
