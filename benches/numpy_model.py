@@ -180,3 +180,59 @@ class Model:
                 ts.append((k + 1) * dt)
                 qs.append(y[:N].copy())
         return {"t": np.array(ts), "q": np.array(qs), "y": y}
+
+
+def run_rk4_batch(model: Model, Kv: np.ndarray, lambda_d: np.ndarray, t_end: float, dt: float,
+                  log_every: int) -> Dict[str, np.ndarray]:
+    """``len(Kv)`` runs of the continuous loop vectorised across runs, as a NumPy user
+    batches them: the state is ``(n_runs, n_state)``, every operation of :meth:`Model.rhs`
+    acts on all runs at once; the runs differ by ``Kv`` and ``lambda_d`` ((n_runs, 6)).
+    Fixed-step RK4; logs ``q`` at t = 0 and every ``log_every``-th step:
+    ``{"q": (n_runs, n_log, 6), "y": (n_runs, n_state)}``."""
+    m = model
+    Kv = np.asarray(Kv, dtype=np.float64)
+    lamd = np.asarray(lambda_d, dtype=np.float64)
+    n = Kv.shape[0]
+    critic = m.kind == "critic"
+    nw = INPUTS * N
+
+    def rhs(t: float, Y: np.ndarray) -> np.ndarray:
+        q, v, z = Y[:, :N], Y[:, N:2 * N], Y[:, 2 * N:PLANT]
+        F, z_dot = m.friction(v, z)
+        lam = m.contact(q)
+        q_d, v_d = m.reference(t)
+        e_dot = v - v_d
+        r = e_dot + m.Lam * (q - q_d)
+        tau_f = np.where(lam > 0.0, lamd + m.Kf * (lamd - lam), 0.0)
+        out = np.empty_like(Y)
+        out[:, :N] = v
+        out[:, 2 * N:PLANT] = z_dot
+        if not critic:
+            tau = -Kv * r + tau_f
+            out[:, N:2 * N] = (tau - F - lam) * m.inv_M
+            return out
+        W = Y[:, PLANT:PLANT + nw].reshape(n, INPUTS, N)
+        rho = Y[:, PLANT + nw:]
+        h = np.concatenate((v, np.broadcast_to(v_d, v.shape), e_dot, z), axis=1)  # (n, 24)
+        f_hat = np.einsum("ni,nij->nj", h, W)
+        sig = logistic(h @ m.B.T)
+        slope = sig * (1.0 - sig)
+        R = m.P * logistic(r) + rho
+        s = slope * m.inv_M * m.P * R + r
+        v_rob = -m.K * s / (np.sqrt(np.sum(s * s, axis=1, keepdims=True)) + m.eps)
+        tau = -f_hat - Kv * r + v_rob + tau_f
+        out[:, N:2 * N] = (tau - F - lam) * m.inv_M
+        out[:, PLANT:PLANT + nw] = (m.Gamma * (h[:, :, None] * s[:, None, :] - m.kappa * W)
+                                    ).reshape(n, nw)
+        out[:, PLANT + nw:] = -m.P * slope * m.inv_M * Kv * r
+        return out
+
+    steps = int(round(t_end / dt))
+    Y = np.tile(m.initial_state(), (n, 1))
+    qs = [Y[:, :N].copy()]
+    rk4 = Model.rk4_step
+    for k in range(steps):
+        Y = rk4(rhs, k * dt, Y, dt)
+        if (k + 1) % log_every == 0:
+            qs.append(Y[:, :N].copy())
+    return {"q": np.stack(qs, axis=1), "y": Y}
