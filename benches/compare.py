@@ -53,7 +53,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import control as ct  # noqa: E402
+try:
+    import control as ct  # python-control 0.10 needs Python >= 3.10
+except ImportError:
+    ct = None
 from scipy.integrate import solve_ivp  # noqa: E402
 
 import gripcore  # noqa: E402
@@ -152,6 +155,58 @@ def scipy_continuous(model: Model, t_eval: np.ndarray, method: str, rtol: float)
                              atol=ATOL_SCALE * rtol, t_eval=t_eval)
 
 
+class _Surface:
+    """An event function for ``solve_ivp``: ``fun(t, y)`` crosses zero at a switch."""
+
+    def __init__(self, fun: Callable, direction: float):
+        self.fun, self.terminal, self.direction = fun, True, direction
+
+    def __call__(self, t, y):
+        return self.fun(t, y)
+
+
+def scipy_switched(model: Model, t_eval: np.ndarray, method: str, rtol: float):
+    """``solve_ivp`` as a user handles the switches gripcore locates: terminal ``events=``
+    at the path's end (``t = T``) and at each axis's contact surface (``q_i = qs_i``), and
+    a fresh ``solve_ivp`` from the located state after each, so no step straddles a
+    switch. After a crossing the next segment watches that surface in the other direction
+    only (at its start the event function is zero)."""
+    y0 = model.initial_state()
+    t_end = float(t_eval[-1])
+    atol = ATOL_SCALE * rtol
+
+    def run():
+        t, y = 0.0, y0
+        # direction of each surface for the next segment: 0 (both) until crossed
+        dirs = [0.0] * N
+        path_open = model.T < t_end
+        ts, ys, nfev = [], [], 0
+        while True:
+            events = [_Surface(lambda tt, yy, i=i: yy[i] - model.qs[i], dirs[i]) for i in range(N)]
+            if path_open:
+                events.append(_Surface(lambda tt, yy: tt - model.T, 1.0))
+            te_mask = t_eval > t if t > 0.0 else t_eval >= t
+            sol = solve_ivp(model.rhs, (t, t_end), y, method=method, rtol=rtol, atol=atol,
+                            t_eval=t_eval[te_mask], events=events)
+            nfev += sol.nfev
+            if len(sol.t):
+                ts.append(sol.t)
+                ys.append(np.asarray(sol.y))
+            if sol.status != 1:  # reached t_end (0) or failed (-1)
+                break
+            hit = [k for k, te in enumerate(sol.t_events) if len(te)]
+            k = hit[0]
+            t, y = float(sol.t_events[k][0]), sol.y_events[k][0]
+            if k == N:
+                path_open = False
+            else:
+                dirs[k] = -1.0 if y[N + k] > 0 else 1.0  # leaving: watch the way back
+        q = np.concatenate(ys, axis=1)[:N].T
+        return {"q": q, "nfev": nfev, "t": np.concatenate(ts)}
+
+    return run
+
+
 def scipy_sampled(model: Model, t_end: float, method: str, rtol: float):
     """The sampled-data loop as a SciPy user writes it: every control period the
     controller reads the state, its torque is held while ``solve_ivp`` integrates the plant
@@ -231,6 +286,33 @@ def pyctrl_run(system, model: Model, t_eval: np.ndarray, rtol: float):
 # ---------------------------------------------------------------------- one controller
 
 
+def sampled_rows(kind: str, cfg, model: Model, t_end: float, tol: float, repeats: int, slow: int,
+                 ladder_log: List[str], q_ref: np.ndarray) -> List[Row]:
+    """Group 3: the sampled-data loop (1 kHz ZOH)."""
+    rows: List[Row] = []
+    grp = "sampled, 1 kHz ZOH"
+    log("  sampled reference: gripcore substeps = 100")
+    sampled = {"sim.mode": "sampled", "sim.control_rate": RATE, "sim.log_every": int(LOG_DT * RATE)}
+    q_sref = grip_run(cfg, **sampled, **{"sim.substeps": REF_SUBSTEPS})().q
+    g_wall, g_res = timed(grip_run(cfg, **sampled, **{"sim.substeps": SUBSTEPS}), repeats)
+    g_dev = deviation(g_res.q, q_sref)
+    rows.append(Row(kind, grp, "gripcore", f"sampled, substeps = {SUBSTEPS} (RK4)", repeats,
+                    g_wall, g_dev, f"{int(round(t_end * RATE))} periods x {SUBSTEPS} RK4 steps",
+                    g_dev <= tol, baseline=True))
+    for method in ("RK45", "LSODA"):
+        log(f"  SciPy sampled {method} ladder")
+        rtol, first, dev, met = cheapest(
+            RTOL_LADDER, lambda r: scipy_sampled(model, t_end, method, r)(), lambda o: o["q"],
+            q_sref, tol, f"{kind} sampled solve_ivp {method} rtol", ladder_log)
+        wall, out = timed(scipy_sampled(model, t_end, method, rtol), slow, first)
+        rows.append(Row(kind, grp, "SciPy solve_ivp per period", f"{method}, rtol = {sci(rtol)}",
+                        slow, wall, dev, f"{out['nfev']} RHS evals", met))
+    cont_vs_sampled = deviation(q_sref, q_ref)
+    print(f"{kind}: sampled (1 kHz ZOH) vs continuous reference: max |dq| = "
+          f"{cont_vs_sampled:.1e} m (the loops differ; each is compared with its own reference)")
+    return rows
+
+
 def bench_controller(kind: str, t_end: float, tol: float, repeats: int, slow: int,
                      ladder_log: List[str]) -> List[Row]:
     rows: List[Row] = []
@@ -301,8 +383,20 @@ def bench_controller(kind: str, t_end: float, tol: float, repeats: int, slow: in
             RTOL_LADDER, lambda r: scipy_continuous(model, t_eval, method, r)(),
             lambda s: s.y[:N].T, q_ref, tol, f"{kind} solve_ivp {method} rtol", ladder_log)
         wall, sol = timed(scipy_continuous(model, t_eval, method, rtol), repeats, first)
-        rows.append(Row(kind, grp, "SciPy solve_ivp", f"{method}, rtol = {sci(rtol)}", repeats,
+        rows.append(Row(kind, grp, "SciPy solve_ivp (no events)", f"{method}, rtol = {sci(rtol)}", repeats,
                         wall, dev, f"{sol.nfev} RHS evals", met))
+    for method in ("RK45", "LSODA"):
+        log(f"  SciPy {method} + events ladder")
+        rtol, first, dev, met = cheapest(
+            RTOL_LADDER, lambda r: scipy_switched(model, t_eval, method, r)(),
+            lambda o: o["q"], q_ref, tol, f"{kind} solve_ivp {method} + events rtol", ladder_log)
+        wall, out = timed(scipy_switched(model, t_eval, method, rtol), repeats, first)
+        rows.append(Row(kind, grp, "SciPy solve_ivp + events (restart at each switch)",
+                        f"{method}, rtol = {sci(rtol)}", repeats, wall, dev,
+                        f"{out['nfev']} RHS evals", met))
+    if ct is None:
+        log("  python-control: not installed (needs Python >= 3.10), its rows skipped")
+        return rows + sampled_rows(kind, cfg, model, t_end, tol, repeats, slow, ladder_log, q_ref)
     for label, build in (("nlsys (closed loop)", pyctrl_closed),
                          ("nlsys plant + ctrl, interconnect", pyctrl_interconnect)):
         log(f"  python-control {label} ladder")
@@ -318,27 +412,7 @@ def bench_controller(kind: str, t_end: float, tol: float, repeats: int, slow: in
                         repeats, wall, dev, f"{calls.n // (repeats - 1)} RHS evals"
                         if repeats > 1 else "", met))
 
-    # 3. sampled-data loop.
-    grp = "sampled, 1 kHz ZOH"
-    log("  sampled reference: gripcore substeps = 100")
-    sampled = {"sim.mode": "sampled", "sim.control_rate": RATE, "sim.log_every": int(LOG_DT * RATE)}
-    q_sref = grip_run(cfg, **sampled, **{"sim.substeps": REF_SUBSTEPS})().q
-    g_wall, g_res = timed(grip_run(cfg, **sampled, **{"sim.substeps": SUBSTEPS}), repeats)
-    g_dev = deviation(g_res.q, q_sref)
-    rows.append(Row(kind, grp, "gripcore", f"sampled, substeps = {SUBSTEPS} (RK4)", repeats,
-                    g_wall, g_dev, f"{int(round(t_end * RATE))} periods x {SUBSTEPS} RK4 steps",
-                    g_dev <= tol, baseline=True))
-    for method in ("RK45", "LSODA"):
-        log(f"  SciPy sampled {method} ladder")
-        rtol, first, dev, met = cheapest(
-            RTOL_LADDER, lambda r: scipy_sampled(model, t_end, method, r)(), lambda o: o["q"],
-            q_sref, tol, f"{kind} sampled solve_ivp {method} rtol", ladder_log)
-        wall, out = timed(scipy_sampled(model, t_end, method, rtol), slow, first)
-        rows.append(Row(kind, grp, "SciPy solve_ivp per period", f"{method}, rtol = {sci(rtol)}",
-                        slow, wall, dev, f"{out['nfev']} RHS evals", met))
-    cont_vs_sampled = deviation(q_sref, q_ref)
-    print(f"{kind}: sampled (1 kHz ZOH) vs continuous reference: max |dq| = "
-          f"{cont_vs_sampled:.1e} m (the loops differ; each is compared with its own reference)")
+    rows += sampled_rows(kind, cfg, model, t_end, tol, repeats, slow, ladder_log, q_ref)
     return rows
 
 
@@ -382,7 +456,7 @@ def machine() -> str:
         load = ""
     return (f"{cpu}, {os.cpu_count()} cores, {load}; Python {platform.python_version()}, "
             f"gripcore {getattr(gripcore, '__version__', '?')}, NumPy {np.__version__}, "
-            f"SciPy {scipy.__version__}, python-control {ct.__version__}")
+            f"SciPy {scipy.__version__}, python-control {ct.__version__ if ct else 'not installed'}")
 
 
 def main(argv: Optional[Sequence[str]] = None) -> None:

@@ -182,7 +182,8 @@ def bench_batch(kind: str, n: int, threads: int, n_rounds: int, peers: Sequence[
         import numba_model as nm
         p = nm.Params(model)
         steps = int(round(BATCH_T_END / DT))
-        args = (p.kind, p.axes, p.T, p.scal, p.B, Kv, lamd, p.y0, steps, DT, LOG_EVERY)
+        args = (p.kind, p.axes, p.T, p.scal, p.B, Kv, lamd, p.y0, steps, DT, LOG_EVERY,
+                nm.block_width(n, threads))
         agree["numba"] = dq(nm.run_batch(*args)[0], ref)
         tools["numba"] = lambda: nm.run_batch(*args)
     if "jax" in peers:
@@ -202,7 +203,8 @@ def bench_batch(kind: str, n: int, threads: int, n_rounds: int, peers: Sequence[
     times = rounds(tools, n_rounds, f"{kind} n={n}")
     rows = [Row(kind, work, "gripcore", None, statistics.median(times["gripcore"]),
                 note=f"`simulate_many(cfgs, threads={threads})`")]
-    notes = {"numba": f"lockstep blocks of 32, `prange`, {threads} threads",
+    bw = min(32, -(-n // threads))
+    notes = {"numba": f"lockstep blocks of {bw}, `prange`, {threads} threads",
              "jax": "`jit(vmap(run))`", "numpy": "vectorised across runs"}
     for k in tools:
         if k != "gripcore":

@@ -8,7 +8,8 @@ Two kernels:
 - :func:`run_one`: one run, RK4 at a fixed step, logging ``q`` at ``t = 0`` and every
   ``log_every``-th step (as gripcore logs).
 - :func:`run_batch`: runs stepped in lockstep in blocks of ``BLOCK`` (32) runs, each
-  block's state laid out across its runs (``y[state, run]``, so the innermost loops run
+  block's state laid out across its runs (fewer per block when there are fewer than 32 runs
+  per thread) (``y[state, run]``, so the innermost loops run
   over the runs and vectorise), ``numba.prange`` over the blocks (as many threads as
   ``numba.set_num_threads`` allows). The runs differ by ``Kv`` and ``lambda_d`` (one row
   of six per run); everything else is shared.
@@ -28,7 +29,7 @@ import numpy as np
 
 from numpy_model import INPUTS, N, PLANT, Model
 
-BLOCK = 32  # runs stepped together in the batch kernel
+BLOCK = 32  # runs stepped together in the batch kernel (at most; see block_width)
 CRITIC, PD = 0, 1
 NW = INPUTS * N  # 144 weights
 
@@ -239,30 +240,30 @@ def _rhs_block(t, y, out, w, kind, ax, T, sc, B, Kv, lamd, h, s, slope, r, tau_f
 
 
 @numba.njit(cache=True, parallel=True)
-def run_batch(kind, ax, T, sc, B, Kv, lamd, y0, steps, dt, log_every):
-    """``Kv``, ``lamd``: (n_runs, 6). Returns the q logs (n_runs, n_log, 6) and the final
-    states (n_runs, n_state)."""
+def run_batch(kind, ax, T, sc, B, Kv, lamd, y0, steps, dt, log_every, width):
+    """``Kv``, ``lamd``: (n_runs, 6); ``width``: runs per block (:func:`block_width`). Returns the q logs
+    (n_runs, n_log, 6) and the final states (n_runs, n_state)."""
     n_runs = Kv.shape[0]
     n = y0.shape[0]
     n_log = steps // log_every + 1
     qlog = np.empty((n_runs, n_log, N))
     final = np.empty((n_runs, n))
-    n_blocks = (n_runs + BLOCK - 1) // BLOCK
+    n_blocks = (n_runs + width - 1) // width
     half = 0.5 * dt
     for b in numba.prange(n_blocks):
-        lo = b * BLOCK
-        w = min(BLOCK, n_runs - lo)
-        y = np.empty((n, BLOCK))
-        k1, k2, k3, k4, tmp = (np.zeros((n, BLOCK)), np.zeros((n, BLOCK)), np.zeros((n, BLOCK)),
-                               np.zeros((n, BLOCK)), np.zeros((n, BLOCK)))
-        h = np.zeros((INPUTS, BLOCK))
-        s, slope, r, tau_f = (np.zeros((N, BLOCK)), np.zeros((N, BLOCK)), np.zeros((N, BLOCK)),
-                              np.zeros((N, BLOCK)))
-        nrm = np.zeros(BLOCK)
-        Fl = np.zeros((2 * N, BLOCK))
-        acc = np.zeros(BLOCK)
-        kv = np.zeros((N, BLOCK))
-        ld = np.zeros((N, BLOCK))
+        lo = b * width
+        w = min(width, n_runs - lo)
+        y = np.empty((n, width))
+        k1, k2, k3, k4, tmp = (np.zeros((n, width)), np.zeros((n, width)), np.zeros((n, width)),
+                               np.zeros((n, width)), np.zeros((n, width)))
+        h = np.zeros((INPUTS, width))
+        s, slope, r, tau_f = (np.zeros((N, width)), np.zeros((N, width)), np.zeros((N, width)),
+                              np.zeros((N, width)))
+        nrm = np.zeros(width)
+        Fl = np.zeros((2 * N, width))
+        acc = np.zeros(width)
+        kv = np.zeros((N, width))
+        ld = np.zeros((N, width))
         for j in range(w):
             for i in range(n):
                 y[i, j] = y0[i]
@@ -313,8 +314,13 @@ def one(model: Model, t_end: float, dt: float, log_every: int) -> Dict[str, np.n
     return {"q": q, "y": y}
 
 
+def block_width(n_runs: int, threads: int) -> int:
+    """Runs per block: 32, or fewer when that leaves a thread without a block."""
+    return max(1, min(BLOCK, -(-n_runs // max(threads, 1))))
+
+
 def batch(model: Model, Kv: np.ndarray, lambda_d: Optional[np.ndarray], t_end: float,
-          dt: float, log_every: int) -> Dict[str, np.ndarray]:
+          dt: float, log_every: int, threads: Optional[int] = None) -> Dict[str, np.ndarray]:
     """``len(Kv)`` runs of ``model`` with per-run ``Kv`` and ``lambda_d`` ((n, 6) each;
     ``lambda_d`` None: the model's): ``{"q": (n, n_log, 6), "y": (n, n_state)}``."""
     p = Params(model)
@@ -322,5 +328,6 @@ def batch(model: Model, Kv: np.ndarray, lambda_d: Optional[np.ndarray], t_end: f
     lamd = (np.broadcast_to(p.lambda_d, Kv.shape) if lambda_d is None else lambda_d)
     lamd = np.ascontiguousarray(lamd, dtype=np.float64)
     steps = int(round(t_end / dt))
-    q, y = run_batch(p.kind, p.axes, p.T, p.scal, p.B, Kv, lamd, p.y0, steps, dt, log_every)
+    bw = block_width(len(Kv), threads or numba.get_num_threads())
+    q, y = run_batch(p.kind, p.axes, p.T, p.scal, p.B, Kv, lamd, p.y0, steps, dt, log_every, bw)
     return {"q": q, "y": y}
