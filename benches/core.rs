@@ -166,15 +166,19 @@ fn closed_loop(c: &mut Criterion) {
         });
         // What the Python bindings pay: the heap log of every `log_every`-th sample
         // (15 columns), allocated for the run's samples.
-        g.bench_with_input(BenchmarkId::from_parameter(format!("{name}_log")), &p, |b, p| {
-            b.iter(|| {
-                let samples = (p.sim().steps / u64::from(p.sim().log_every)) as usize + 2;
-                let mut log = Log::with_capacity(samples);
-                let mut sim = ClosedLoop::new(p, p.controller().critic());
-                let out = sim.run(&mut log, || true);
-                black_box((out, log))
-            })
-        });
+        g.bench_with_input(
+            BenchmarkId::from_parameter(format!("{name}_log")),
+            &p,
+            |b, p| {
+                b.iter(|| {
+                    let samples = (p.sim().steps / u64::from(p.sim().log_every)) as usize + 2;
+                    let mut log = Log::with_capacity(samples);
+                    let mut sim = ClosedLoop::new(p, p.controller().critic());
+                    let out = sim.run(&mut log, || true);
+                    black_box((out, log))
+                })
+            },
+        );
     }
     g.finish();
 }
