@@ -21,6 +21,11 @@ Rows, per controller:
    and controller ``nlsys`` joined by ``interconnect``: the loosest ``rtol`` of 1e-3 ...
    1e-12 (``atol = 1e-2 rtol``, i.e. rtol relative to 1 cm). The reference is gripcore
    at ``dt = 1e-5``, cross-checked against SciPy DOP853 at ``rtol = 1e-12`` (printed).
+   gripcore locates its switches (the contacts, the path's end) inside a step; SciPy gets
+   two sets of rows: "no events" (one ``solve_ivp`` over the run, stepping across the
+   switches as the error control finds them) and "+ events" (terminal ``events=`` at the
+   contact surfaces and at ``t = T``, and a fresh ``solve_ivp`` from each located switch,
+   as a user who handles the discontinuities writes it).
 3. sampled-data loop: controller at 1 kHz, zero-order hold, controller state by forward
    Euler once per period. gripcore ``sim.mode = "sampled"``, ``substeps = 10``; SciPy
    ``solve_ivp`` restarted every control period (the loosest ``rtol`` that meets the
@@ -31,9 +36,13 @@ for the NumPy RK4 rows and the SciPy sampled loop; the table says how many). Eve
 integrates the same simulated time, so the speed-up is the ratio of wall times: the
 peer's time over gripcore's in the same group (> 1: gripcore is faster).
 
+The peers here all have an interpreted right-hand side. The compiled peers (a ``numba.njit``
+port, JAX, NumPy vectorised across runs) and the batches are in ``benches/compiled.py``.
+python-control needs Python >= 3.10; without it its rows are skipped.
+
 Usage::
 
-    python benches/compare.py                       # both controllers, 12 s, ~3 min on 2 cores
+    python benches/compare.py                       # both controllers, 12 s, ~4 min on 2 cores
     python benches/compare.py --quick               # 10.5 s runs, fewer repeats
     python benches/compare.py --controllers pd
 """
