@@ -60,7 +60,7 @@ class Params:
 # ------------------------------------------------------------------ one run
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _rhs(t, y, out, kind, ax, T, sc, B, Kv, lamd, h, s, slope, r, tau_f, Fl):
     """Derivative of the joined state y into out (one run)."""
     Gamma, kappa, eps = sc[0], sc[1], sc[2]
