@@ -26,6 +26,7 @@ Usage::
     python benches/instructions.py --check      # exit 1 naming every case over its budget
     python benches/instructions.py --cases continuous_pd --jobs 1
     python benches/instructions.py --set-budgets 5   # rewrite the budgets: counts + 5 %
+    python benches/instructions.py --readme README.md  # the table into the README's markers
 
 Budgets: ``benches/instruction_budgets.toml``. gripcore must be an optimised build (a wheel or
 ``pip install .``); a debug build counts many times more.
@@ -84,6 +85,8 @@ CASES: Dict[str, Tuple[str, str, int, int]] = {
         11000, 1000),
     "controller_update_critic": ("update", UPDATE, 11000, 1000),
 }
+START, END = "<!-- --8<-- [start:instructions] -->", "<!-- --8<-- [end:instructions] -->"
+TARGETS = {"continuous_critic": 11000, "continuous_pd": 4000, "sampled_critic": 26000}  # issue 15
 TOTAL = re.compile(r"^(?:summary|totals):\s*(\d+)", re.M)
 
 
@@ -133,6 +136,33 @@ def write_budgets(path: Path, counts: Dict[str, float], margin: float) -> None:
     path.write_text(text)
 
 
+def write_readme(path: Path, section: str) -> None:
+    text = path.read_text()
+    pat = re.compile(re.escape(START) + r".*?" + re.escape(END), re.S)
+    if not pat.search(text):
+        raise SystemExit(f"{path}: no {START} ... {END} markers")
+    path.write_text(pat.sub(lambda _: f"{START}\n{section}\n{END}", text, count=1))
+
+
+def readme_table(names: Sequence[str], results, budgets) -> str:
+    rows = ["| case | per | instructions [issue 15's target] | budget |", "|---|---|---:|---:|"]
+    for name in names:
+        per = results[name][0]
+        target = f" [<= {TARGETS[name]:,}]" if name in TARGETS else ""
+        budget = budgets.get(name, {}).get("budget")
+        rows.append(f"| `{name}` | {CASES[name][0]} | {per:,.0f}{target} | "
+                    f"{'-' if budget is None else f'{budget:,}'} |")
+    return "\n".join(rows)
+
+
+def commit() -> str:
+    try:
+        return subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "?"
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--check", action="store_true",
@@ -140,6 +170,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--cases", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
     ap.add_argument("--jobs", type=int, default=2, help="children under valgrind at once")
     ap.add_argument("--budgets", default=str(BUDGETS), help="the budgets file (TOML)")
+    ap.add_argument("--readme", default=None, metavar="PATH",
+                    help="write the table between the instructions markers of this file")
     ap.add_argument("--set-budgets", type=float, default=None, metavar="PERCENT",
                     help="write budget = count + PERCENT %% (rounded up to 100) into the file")
     args = ap.parse_args(argv)
@@ -174,6 +206,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"| {name} | {CASES[name][0]} | {per:,.0f} | "
               f"{'-' if budget is None else f'{budget:,}'} | "
               f"{'no budget' if budget is None else 'yes' if ok else '**NO**'} |")
+    if args.readme:
+        vg = subprocess.run(["valgrind", "--version"], capture_output=True, text=True).stdout.strip()
+        head = (f"Counted {time.strftime('%Y-%m-%d', time.gmtime())} at commit {commit()} with "
+                f"{vg} (`python benches/instructions.py --readme README.md`; Python "
+                f"{sys.version.split()[0]}; counts do not depend on the machine's load):")
+        write_readme(Path(args.readme), head + "\n\n" + readme_table(names, results, budgets))
     if args.set_budgets is not None:
         write_budgets(Path(args.budgets), {n: results[n][0] for n in names}, args.set_budgets)
         print(f"\nwrote budgets (counts + {args.set_budgets:g} %) into {args.budgets}")
