@@ -129,7 +129,7 @@ def bench_one(kind: str, n_rounds: int, peers: Sequence[str]) -> List[Row]:
     model = Model.from_core(cfg.to_core())
     ref = gripcore.simulate(cfg).q
     tools: Dict[str, Callable[[], object]] = {"gripcore": lambda: gripcore.simulate(cfg),
-                                              "gripcore (switches located)":
+                                              "gripcore, switches located":
                                                   lambda: gripcore.simulate(located)}
     agree: Dict[str, float] = {}
     work = f"one run, {ONE_T_END:g} s (12,000 RK4 steps)"
