@@ -1,71 +1,72 @@
 """The compiled peers of benches/compiled.py (the numba and JAX ports of the Case 2 model,
 and NumPy vectorised across runs) agree with gripcore's plain RK4 before anything is timed
 against them. Skipped when numba or jax is not installed (they come with the ``bench``
-extra, not ``test``). Short runs (0.3 s, 3 runs in a batch) keep it to a few seconds, most
-of it numba's first compilation (cached afterwards in benches/__pycache__)."""
+extra, not ``test``). Short runs (0.3 s, 3 runs in a batch). numba and JAX run in a child
+Python: both start threads, and later tests fork (process pools), which is unsafe in a
+process that has them. Most of the time is numba's first compilation (cached afterwards in
+benches/__pycache__)."""
 
 from __future__ import annotations
 
+import importlib.util
+import json
+import subprocess
 import sys
-import warnings
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-import gripcore
-
 BENCHES = Path(__file__).resolve().parent.parent / "benches"
-T_END, DT, LOG_EVERY = 0.3, 1e-3, 10
-TOL = 1e-12  # m; observed 1e-17 .. 3e-16
+TOL = 1e-12  # m; observed 4e-17 .. 3e-16
 
-
-@pytest.fixture(scope="module", autouse=True)
-def _path():
-    sys.path.insert(0, str(BENCHES))
-    yield
-    sys.path.remove(str(BENCHES))
-
-
-def _setup(kind: str, n: int = 3):
-    from numpy_model import Model
-
-    warnings.simplefilter("ignore", gripcore.GripcoreWarning)
+CHILD = """
+import json, sys, warnings
+import numpy as np, gripcore
+sys.path.insert(0, {benches!r})
+from numpy_model import Model, run_rk4_batch
+warnings.simplefilter("ignore", gripcore.GripcoreWarning)
+T_END, DT, EVERY, n = 0.3, 1e-3, 10, 3
+out = {{}}
+for kind in ("critic", "pd"):
     cfg = gripcore.presets.paper_case2(controller=kind).replace_many(
-        {"sim.t_end": T_END, "sim.switches": "ignore", "sim.log_every": LOG_EVERY})
+        {{"sim.t_end": T_END, "sim.switches": "ignore", "sim.log_every": EVERY}})
     model = Model.from_core(cfg.to_core())
     Kv = (1.0 + 0.5 * np.arange(n) / (n - 1))[:, None] * np.asarray(model.Kv)[None, :]
     lamd = np.full((n, 6), 0.5)
     cfgs = [cfg.replace("controller.Kv", [float(x) for x in row]) for row in Kv]
     ref = np.stack([r.q for r in gripcore.simulate_many(cfgs, threads=1)])
-    return model, Kv, lamd, gripcore.simulate(cfg).q, ref
+    one = gripcore.simulate(cfg).q
+    d = {{"runs_differ": float(np.abs(ref[0] - ref[-1]).max())}}
+    if {tool!r} == "numba":
+        import numba_model as nm
+        d["one"] = float(np.abs(nm.one(model, T_END, DT, EVERY)["q"] - one).max())
+        d["batch"] = float(np.abs(nm.batch(model, Kv, lamd, T_END, DT, EVERY, threads=2)["q"]
+                                  - ref).max())
+    elif {tool!r} == "jax":
+        import jax_model as jm
+        d["one"] = float(np.abs(jm.one(model, T_END, DT, EVERY)() - one).max())
+        d["batch"] = float(np.abs(jm.batch(model, Kv, lamd, T_END, DT, EVERY)() - ref).max())
+    else:
+        d["batch"] = float(np.abs(run_rk4_batch(model, Kv, lamd, T_END, DT, EVERY)["q"]
+                                  - ref).max())
+    out[kind] = d
+print(json.dumps(out))
+"""
 
 
-@pytest.mark.parametrize("kind", ["critic", "pd"])
-def test_numba_port_agrees(kind):
-    pytest.importorskip("numba")
-    import numba_model as nm
-
-    model, Kv, lamd, one, ref = _setup(kind)
-    assert np.abs(nm.one(model, T_END, DT, LOG_EVERY)["q"] - one).max() <= TOL
-    out = nm.batch(model, Kv, lamd, T_END, DT, LOG_EVERY, threads=2)["q"]
-    assert np.abs(out - ref).max() <= TOL
-    assert np.abs(ref[0] - ref[-1]).max() > 1e-6  # the runs differ
+def _agreement(tool: str) -> dict:
+    proc = subprocess.run([sys.executable, "-c", CHILD.format(benches=str(BENCHES), tool=tool)],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("kind", ["critic", "pd"])
-def test_jax_port_agrees(kind):
-    pytest.importorskip("jax")
-    import jax_model as jm
-
-    model, Kv, lamd, one, ref = _setup(kind)
-    assert np.abs(jm.one(model, T_END, DT, LOG_EVERY)() - one).max() <= TOL
-    assert np.abs(jm.batch(model, Kv, lamd, T_END, DT, LOG_EVERY)() - ref).max() <= TOL
-
-
-@pytest.mark.parametrize("kind", ["critic", "pd"])
-def test_numpy_batch_agrees(kind):
-    from numpy_model import run_rk4_batch
-
-    model, Kv, lamd, _, ref = _setup(kind)
-    assert np.abs(run_rk4_batch(model, Kv, lamd, T_END, DT, LOG_EVERY)["q"] - ref).max() <= TOL
+@pytest.mark.parametrize("tool", ["numba", "jax", "numpy"])
+def test_port_agrees_with_gripcore(tool):
+    if tool != "numpy" and importlib.util.find_spec(tool) is None:
+        pytest.skip(f"{tool} is not installed (the bench extra installs it)")
+    for kind, d in _agreement(tool).items():
+        assert d["runs_differ"] > 1e-6, kind  # the batch's runs are not all the same
+        for what in ("one", "batch"):
+            if what in d:
+                assert d[what] <= TOL, (kind, what, d[what])
