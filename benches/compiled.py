@@ -37,7 +37,6 @@ import os
 import platform
 import re
 import statistics
-import subprocess
 import sys
 import time
 import warnings
@@ -52,6 +51,7 @@ sys.path.insert(0, str(HERE))
 
 import gripcore  # noqa: E402
 from numpy_model import N, Model, run_rk4_batch  # noqa: E402
+from readme_section import commit, write_between  # noqa: E402
 
 DT, LOG_EVERY = 1e-3, 10
 ONE_T_END, BATCH_T_END = 12.0, 2.0
@@ -238,14 +238,6 @@ def table(rows: List[Row]) -> str:
     return "\n".join(out)
 
 
-def commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "?"
-
-
 def machine(threads: int) -> str:
     cpu = platform.machine()
     try:
@@ -266,11 +258,7 @@ def machine(threads: int) -> str:
 
 
 def write_readme(path: Path, section: str) -> None:
-    text = path.read_text()
-    pat = re.compile(re.escape(START) + r".*?" + re.escape(END), re.S)
-    if not pat.search(text):
-        raise SystemExit(f"{path}: no {START} ... {END} markers")
-    path.write_text(pat.sub(lambda _: f"{START}\n{section}\n{END}", text, count=1))
+    write_between(path, START, END, section)
     log(f"wrote the table into {path}")
 
 

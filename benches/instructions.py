@@ -47,6 +47,8 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
+from readme_section import commit, write_between
+
 try:
     import tomllib
 except ImportError:  # Python < 3.11: tomli is a dependency of gripcore there
@@ -137,11 +139,7 @@ def write_budgets(path: Path, counts: Dict[str, float], margin: float) -> None:
 
 
 def write_readme(path: Path, section: str) -> None:
-    text = path.read_text()
-    pat = re.compile(re.escape(START) + r".*?" + re.escape(END), re.S)
-    if not pat.search(text):
-        raise SystemExit(f"{path}: no {START} ... {END} markers")
-    path.write_text(pat.sub(lambda _: f"{START}\n{section}\n{END}", text, count=1))
+    write_between(path, START, END, section)
 
 
 def readme_table(names: Sequence[str], results, budgets) -> str:
@@ -153,14 +151,6 @@ def readme_table(names: Sequence[str], results, budgets) -> str:
         rows.append(f"| `{name}` | {CASES[name][0]} | {per:,.0f}{target} | "
                     f"{'-' if budget is None else f'{budget:,}'} |")
     return "\n".join(rows)
-
-
-def commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "?"
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
