@@ -22,9 +22,11 @@ use super::design::Design;
 use super::nn::estimate_and_rate;
 use super::observer::LugreObserver;
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
-use crate::integrate::State;
 use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
+
+pub use super::critic_state::CriticState;
+pub use super::squash::{logistic, logistic_slope, Basis, SlopeOf, Squash};
 
 /// Width of the NN input `h = [v, v_d, e', z_hat]`.
 pub const INPUTS: usize = 24;
@@ -36,29 +38,6 @@ pub type Weights<T = f64> = SMatrix<T, INPUTS, 6>;
 /// The critic's design matrix `B` (6 x 24), `hbar = B h`.
 pub type DesignMatrix<T = f64> = SMatrix<T, 6, INPUTS>;
 
-/// The basis `phi` of the action NN (3.21).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Basis {
-    /// `phi(h) = h`: `f(h)` is nearly linear in `h` (`M Lambda e'`, `fv v`, `sigma0 z`).
-    Identity,
-    /// `phi(h) = tanh(h)`.
-    Tanh,
-    /// `phi(h) = 1 / (1 + exp(-h))`.
-    Sigmoid,
-}
-
-impl Basis {
-    /// `phi(h)`.
-    #[inline]
-    pub fn apply<T: Real>(self, h: &Input<T>) -> Input<T> {
-        match self {
-            Basis::Identity => *h,
-            Basis::Tanh => h.map(Real::hyperbolic_tangent),
-            Basis::Sigmoid => h.map(logistic),
-        }
-    }
-}
-
 /// Where the NN's `z` input comes from (erratum E8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ZSource {
@@ -68,64 +47,6 @@ pub enum ZSource {
     Observer,
     /// Zero: the NN gets no friction state.
     Zero,
-}
-
-/// The sigmoid `sigma` of the critic signal (3.20) and of its slope `sigma'` (erratum E9).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Squash {
-    /// `1 / (1 + exp(-x))` as printed: `sigma(0) = 1/2`, so `R = P/2` at `r = 0`.
-    Logistic,
-    /// `1 / (1 + exp(-x)) - 1/2`: odd, `sigma(0) = 0`, the same slope as the logistic.
-    Centered,
-    /// `tanh(x)`: odd, slope `1 - tanh^2(x)` (peak 1, four times the logistic's).
-    Tanh,
-}
-
-impl Squash {
-    /// `sigma(x)`.
-    #[inline]
-    pub fn apply<T: Real>(self, x: T) -> T {
-        match self {
-            Squash::Logistic => logistic(x),
-            Squash::Centered => logistic(x) - T::of(0.5),
-            Squash::Tanh => x.hyperbolic_tangent(),
-        }
-    }
-
-    /// `sigma'(x)`.
-    #[inline]
-    pub fn slope<T: Real>(self, x: T) -> T {
-        match self {
-            Squash::Logistic | Squash::Centered => logistic_slope(x),
-            Squash::Tanh => {
-                let t = x.hyperbolic_tangent();
-                T::one() - t * t
-            }
-        }
-    }
-}
-
-/// The argument of `sigma'` in (3.26), (3.28), (3.29) (erratum E11).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SlopeOf {
-    /// `sigma'(hbar)`, `hbar = B h`, as (3.26), (3.28), (3.29) print it.
-    Hbar,
-    /// `sigma'(r)`, as (3.33) differentiates `R = P sigma(r) + rho`: the proof's
-    /// cancellation needs this one.
-    R,
-}
-
-/// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
-#[inline]
-pub fn logistic<T: Real>(x: T) -> T {
-    T::one() / (T::one() + (-x).exponential())
-}
-
-/// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.
-#[inline]
-pub fn logistic_slope<T: Real>(x: T) -> T {
-    let s = logistic(x);
-    s * (T::one() - s)
 }
 
 /// The default `B`: `hbar = v`, each axis's own velocity, so `sigma'(hbar)` is near its
@@ -186,71 +107,6 @@ impl<T: Real> CriticParams<T> {
             bias: c(self.bias),
             observer: self.observer.cast(),
         }
-    }
-}
-
-/// The critic controller's state: weights `W` and `w0`, auxiliary critic signal `rho`,
-/// and the observer's `z_hat`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CriticState<T: Real = f64> {
-    /// Action NN weights `W`.
-    pub w: Weights<T>,
-    /// Weights of the bias input (stay 0 when `bias = 0`).
-    pub w0: Vec6<T>,
-    /// Auxiliary critic signal `rho` (3.29).
-    pub rho: Vec6<T>,
-    /// Observer estimate of `z`.
-    pub z_hat: Vec6<T>,
-}
-
-impl<T: Real> State for CriticState<T> {
-    #[inline]
-    fn axpy(&self, a: f64, d: &Self) -> Self {
-        CriticState {
-            w: self.w.axpy(a, &d.w),
-            w0: self.w0.axpy(a, &d.w0),
-            rho: self.rho.axpy(a, &d.rho),
-            z_hat: self.z_hat.axpy(a, &d.z_hat),
-        }
-    }
-    #[inline]
-    fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
-        self.w.split(&k.w, a, b, &mut y.w, &mut acc.w);
-        self.w0.split(&k.w0, a, b, &mut y.w0, &mut acc.w0);
-        self.rho.split(&k.rho, a, b, &mut y.rho, &mut acc.rho);
-        self.z_hat
-            .split(&k.z_hat, a, b, &mut y.z_hat, &mut acc.z_hat);
-    }
-    #[inline]
-    fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
-        self.w.advance(&k.w, a, b, &mut y.w, &mut acc.w);
-        self.w0.advance(&k.w0, a, b, &mut y.w0, &mut acc.w0);
-        self.rho.advance(&k.rho, a, b, &mut y.rho, &mut acc.rho);
-        self.z_hat
-            .advance(&k.z_hat, a, b, &mut y.z_hat, &mut acc.z_hat);
-    }
-    #[inline]
-    fn accumulate(acc: &mut Self, b: f64, k: &Self) {
-        Weights::accumulate(&mut acc.w, b, &k.w);
-        Vec6::accumulate(&mut acc.w0, b, &k.w0);
-        Vec6::accumulate(&mut acc.rho, b, &k.rho);
-        Vec6::accumulate(&mut acc.z_hat, b, &k.z_hat);
-    }
-    #[inline]
-    fn all_finite(&self) -> bool {
-        self.w.all_finite() & self.w0.all_finite() & self.rho.all_finite() & self.z_hat.all_finite()
-    }
-    fn first_non_finite(&self) -> Option<usize> {
-        // Report the axis: the column of W, or the index of rho / z_hat.
-        let w_axis = self
-            .w
-            .iter()
-            .position(|x| !x.is_finite())
-            .map(|i| i / INPUTS);
-        w_axis
-            .or(self.w0.first_non_finite())
-            .or(self.rho.first_non_finite())
-            .or(self.z_hat.first_non_finite())
     }
 }
 

@@ -8,6 +8,7 @@
 
 pub mod clocked;
 pub mod critic;
+pub mod critic_state;
 pub mod design;
 pub mod exact;
 pub mod force;
@@ -20,6 +21,7 @@ pub mod position;
 pub mod sampled;
 pub mod scalar;
 pub mod signals;
+pub mod squash;
 
 use crate::integrate::State;
 use crate::{Real, Vec6};

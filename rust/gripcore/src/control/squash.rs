@@ -1,0 +1,87 @@
+//! The critic's squashing functions: the action NN's basis `phi` (3.21), the sigmoid
+//! `sigma` of the critic signal `R = P sigma(r) + rho` (3.20) and its slope `sigma'` of
+//! (3.26), (3.28), (3.29), with the switches that choose them (errata E9, E11).
+
+use super::critic::Input;
+use crate::Real;
+
+/// The basis `phi` of the action NN (3.21).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Basis {
+    /// `phi(h) = h`: `f(h)` is nearly linear in `h` (`M Lambda e'`, `fv v`, `sigma0 z`).
+    Identity,
+    /// `phi(h) = tanh(h)`.
+    Tanh,
+    /// `phi(h) = 1 / (1 + exp(-h))`.
+    Sigmoid,
+}
+
+impl Basis {
+    /// `phi(h)`.
+    #[inline]
+    pub fn apply<T: Real>(self, h: &Input<T>) -> Input<T> {
+        match self {
+            Basis::Identity => *h,
+            Basis::Tanh => h.map(Real::hyperbolic_tangent),
+            Basis::Sigmoid => h.map(logistic),
+        }
+    }
+}
+
+/// The sigmoid `sigma` of the critic signal (3.20) and of its slope `sigma'` (erratum E9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Squash {
+    /// `1 / (1 + exp(-x))` as printed: `sigma(0) = 1/2`, so `R = P/2` at `r = 0`.
+    Logistic,
+    /// `1 / (1 + exp(-x)) - 1/2`: odd, `sigma(0) = 0`, the same slope as the logistic.
+    Centered,
+    /// `tanh(x)`: odd, slope `1 - tanh^2(x)` (peak 1, four times the logistic's).
+    Tanh,
+}
+
+impl Squash {
+    /// `sigma(x)`.
+    #[inline]
+    pub fn apply<T: Real>(self, x: T) -> T {
+        match self {
+            Squash::Logistic => logistic(x),
+            Squash::Centered => logistic(x) - T::of(0.5),
+            Squash::Tanh => x.hyperbolic_tangent(),
+        }
+    }
+
+    /// `sigma'(x)`.
+    #[inline]
+    pub fn slope<T: Real>(self, x: T) -> T {
+        match self {
+            Squash::Logistic | Squash::Centered => logistic_slope(x),
+            Squash::Tanh => {
+                let t = x.hyperbolic_tangent();
+                T::one() - t * t
+            }
+        }
+    }
+}
+
+/// The argument of `sigma'` in (3.26), (3.28), (3.29) (erratum E11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlopeOf {
+    /// `sigma'(hbar)`, `hbar = B h`, as (3.26), (3.28), (3.29) print it.
+    Hbar,
+    /// `sigma'(r)`, as (3.33) differentiates `R = P sigma(r) + rho`: the proof's
+    /// cancellation needs this one.
+    R,
+}
+
+/// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
+#[inline]
+pub fn logistic<T: Real>(x: T) -> T {
+    T::one() / (T::one() + (-x).exponential())
+}
+
+/// Its derivative `sigma'(x) = sigma(x) (1 - sigma(x))`.
+#[inline]
+pub fn logistic_slope<T: Real>(x: T) -> T {
+    let s = logistic(x);
+    s * (T::one() - s)
+}
