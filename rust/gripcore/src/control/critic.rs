@@ -201,7 +201,15 @@ impl<T: Real> Controller<T> for Critic<T> {
         h.fixed_rows_mut::<6>(6).copy_from(&sp.desired.v);
         h.fixed_rows_mut::<6>(12).copy_from(&err.e_dot);
         h.fixed_rows_mut::<6>(18).copy_from(&z_hat);
-        let phi = cp.basis.apply(&h);
+        // phi(h) (3.21); the identity basis reads h itself, not a copy.
+        let squashed;
+        let phi = match cp.basis {
+            Basis::Identity => &h,
+            basis => {
+                squashed = basis.apply(&h);
+                &squashed
+            }
+        };
         let sq = cp.squash;
         // sigma'(hbar), or sigma'(r) (E11)
         let slope = match cp.slope_of {
@@ -219,7 +227,7 @@ impl<T: Real> Controller<T> for Critic<T> {
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
         // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, one pass.
         let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
-        let mut f_hat = estimate_and_rate(&x.w, &phi, &s, gamma, leak, &mut rate.w);
+        let mut f_hat = estimate_and_rate(&x.w, phi, &s, gamma, leak, &mut rate.w);
         if cp.bias != T::zero() {
             f_hat += x.w0 * cp.bias;
         }
