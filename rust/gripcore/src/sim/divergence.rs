@@ -5,7 +5,6 @@ use super::log::Record;
 use crate::control::sampled::SampledController;
 use crate::control::Controller;
 use crate::error::{Divergence, Quantity, Reason};
-use crate::integrate::State;
 use crate::Vector6;
 
 /// The first non-finite value of a sample, as a divergence at its time: the command and
@@ -15,15 +14,28 @@ use crate::Vector6;
 /// the `Plant` trait may not give its friction; then `f(h)` is NaN by design).
 pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Divergence> {
     // The fast path: every value finite (one branch-free pass); only a failing sample is
-    // searched for its first non-finite value.
+    // searched for its first non-finite value. `a * 0` is `±0` for a finite `a` and NaN
+    // for an infinite or NaN one, so per-axis sums of them are all 0 exactly when every
+    // value is finite: one vectorised pass and one reduction for the whole sample.
     let c = &r.command;
-    let commands = [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat];
-    let finite = commands.iter().fold(true, |ok, v| ok & v.all_finite())
-        & (!model_known | r.f_true.all_finite())
-        & r.weights_norm.is_finite()
-        & r.force.all_finite()
-        & r.q_des.all_finite()
-        & r.v_des.all_finite();
+    let mut lanes = [0.0; crate::AXES];
+    let mut add = |v: &Vector6| {
+        for (l, a) in lanes.iter_mut().zip(v.as_slice()) {
+            *l += a * 0.0;
+        }
+    };
+    for v in [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat] {
+        add(v);
+    }
+    for v in [&r.force, &r.q_des, &r.v_des] {
+        add(v);
+    }
+    if model_known {
+        add(&r.f_true);
+    }
+    let finite = lanes
+        .iter()
+        .fold(r.weights_norm.is_finite(), |ok, l| ok & (*l == 0.0));
     if finite {
         return None;
     }
