@@ -80,3 +80,64 @@ pub(super) fn weights_overflow<C: Controller>(
     let norm = c.controller.weights_norm(&c.state);
     (!norm.is_finite()).then_some((0, Quantity::Controller))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::Command;
+
+    fn finite_record() -> Record {
+        let v = Vector6::from_fn(|i, _| -1e300 + i as f64);
+        let part = Vector6::repeat(-0.0);
+        Record {
+            t: 0.5,
+            q: v,
+            q_des: v,
+            v,
+            v_des: v,
+            z: v,
+            force: v,
+            force_des: v,
+            command: Command::from_parts(part, part, part, v, part),
+            f_true: v,
+            weights_norm: 1e308,
+        }
+    }
+
+    /// Every checked value, made infinite or NaN on any axis, is found; finite extremes
+    /// and negative zeros are not; `f(h)` counts only where the model is known.
+    #[test]
+    fn fast_path_finds_every_non_finite_value() {
+        assert_eq!(sample_divergence(&finite_record(), true), None);
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for axis in 0..crate::AXES {
+                for field in 0..10 {
+                    let mut r = finite_record();
+                    let c = &mut r.command;
+                    let v = match field {
+                        0 => &mut c.tau,
+                        1 => &mut c.pd,
+                        2 => &mut c.nn,
+                        3 => &mut c.robust,
+                        4 => &mut c.force,
+                        5 => &mut c.f_hat,
+                        6 => &mut r.force,
+                        7 => &mut r.q_des,
+                        8 => &mut r.v_des,
+                        _ => &mut r.f_true,
+                    };
+                    v[axis] = bad;
+                    let d = sample_divergence(&r, true).expect("found");
+                    assert_eq!((d.axis, d.reason), (axis, Reason::NotFinite));
+                    assert_eq!(sample_divergence(&r, false).is_none(), field == 9);
+                }
+            }
+            let mut r = finite_record();
+            r.weights_norm = bad;
+            assert_eq!(
+                sample_divergence(&r, true).map(|d| d.quantity),
+                Some(Quantity::Controller)
+            );
+        }
+    }
+}
