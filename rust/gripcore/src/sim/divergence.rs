@@ -5,7 +5,6 @@ use super::log::Record;
 use crate::control::sampled::SampledController;
 use crate::control::Controller;
 use crate::error::{Divergence, Quantity, Reason};
-use crate::integrate::State;
 use crate::Vector6;
 
 /// The first non-finite value of a sample, as a divergence at its time: the command and
@@ -15,15 +14,28 @@ use crate::Vector6;
 /// the `Plant` trait may not give its friction; then `f(h)` is NaN by design).
 pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Divergence> {
     // The fast path: every value finite (one branch-free pass); only a failing sample is
-    // searched for its first non-finite value.
+    // searched for its first non-finite value. `a * 0` is `±0` for a finite `a` and NaN
+    // for an infinite or NaN one, so per-axis sums of them are all 0 exactly when every
+    // value is finite: one vectorised pass and one reduction for the whole sample.
     let c = &r.command;
-    let commands = [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat];
-    let finite = commands.iter().fold(true, |ok, v| ok & v.all_finite())
-        & (!model_known | r.f_true.all_finite())
-        & r.weights_norm.is_finite()
-        & r.force.all_finite()
-        & r.q_des.all_finite()
-        & r.v_des.all_finite();
+    let mut lanes = [0.0; crate::AXES];
+    let mut add = |v: &Vector6| {
+        for (l, a) in lanes.iter_mut().zip(v.as_slice()) {
+            *l += a * 0.0;
+        }
+    };
+    for v in [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat] {
+        add(v);
+    }
+    for v in [&r.force, &r.q_des, &r.v_des] {
+        add(v);
+    }
+    if model_known {
+        add(&r.f_true);
+    }
+    let finite = lanes
+        .iter()
+        .fold(r.weights_norm.is_finite(), |ok, l| ok & (*l == 0.0));
     if finite {
         return None;
     }
@@ -67,4 +79,65 @@ pub(super) fn weights_overflow<C: Controller>(
 ) -> Option<(usize, Quantity)> {
     let norm = c.controller.weights_norm(&c.state);
     (!norm.is_finite()).then_some((0, Quantity::Controller))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::Command;
+
+    fn finite_record() -> Record {
+        let v = Vector6::from_fn(|i, _| -1e300 + i as f64);
+        let part = Vector6::repeat(-0.0);
+        Record {
+            t: 0.5,
+            q: v,
+            q_des: v,
+            v,
+            v_des: v,
+            z: v,
+            force: v,
+            force_des: v,
+            command: Command::from_parts(part, part, part, v, part),
+            f_true: v,
+            weights_norm: 1e308,
+        }
+    }
+
+    /// Every checked value, made infinite or NaN on any axis, is found; finite extremes
+    /// and negative zeros are not; `f(h)` counts only where the model is known.
+    #[test]
+    fn fast_path_finds_every_non_finite_value() {
+        assert_eq!(sample_divergence(&finite_record(), true), None);
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            for axis in 0..crate::AXES {
+                for field in 0..10 {
+                    let mut r = finite_record();
+                    let c = &mut r.command;
+                    let v = match field {
+                        0 => &mut c.tau,
+                        1 => &mut c.pd,
+                        2 => &mut c.nn,
+                        3 => &mut c.robust,
+                        4 => &mut c.force,
+                        5 => &mut c.f_hat,
+                        6 => &mut r.force,
+                        7 => &mut r.q_des,
+                        8 => &mut r.v_des,
+                        _ => &mut r.f_true,
+                    };
+                    v[axis] = bad;
+                    let d = sample_divergence(&r, true).expect("found");
+                    assert_eq!((d.axis, d.reason), (axis, Reason::NotFinite));
+                    assert_eq!(sample_divergence(&r, false).is_none(), field == 9);
+                }
+            }
+            let mut r = finite_record();
+            r.weights_norm = bad;
+            assert_eq!(
+                sample_divergence(&r, true).map(|d| d.quantity),
+                Some(Quantity::Controller)
+            );
+        }
+    }
 }
