@@ -47,7 +47,12 @@ impl WithController for Run<'_> {
 /// with the sigmoid basis and the tanh squash, which reach `exp` and `tanh` at every stage.
 pub fn digest() -> u64 {
     let mut d = Digest(0xcbf2_9ce4_8422_2325);
-    let kinds = [ControllerKind::Pd, ControllerKind::Pid, ControllerKind::Exact, ControllerKind::Critic];
+    let kinds = [
+        ControllerKind::Pd,
+        ControllerKind::Pid,
+        ControllerKind::Exact,
+        ControllerKind::Critic,
+    ];
     for mode in [Mode::Continuous, Mode::Sampled] {
         for (kind, basis, squash) in kinds
             .map(|k| (k, Basis::Identity, Squash::Logistic))

@@ -33,6 +33,40 @@ const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 const LN2_HI_F32: f32 = 6.931_457_5e-1;
 const LN2_LO_F32: f32 = 1.428_606_8e-6;
 
+/// `1/(n+2)!`, `n = 0..=11`: the Taylor coefficients of `(exp(r) - 1 - r) / r^2`.
+const TAYLOR: [f64; 12] = [
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5_040.0,
+    1.0 / 40_320.0,
+    1.0 / 362_880.0,
+    1.0 / 3_628_800.0,
+    1.0 / 39_916_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 6_227_020_800.0,
+];
+/// The same to `n = 5` in `f32`.
+const TAYLOR_F32: [f32; 6] = [
+    1.0 / 2.0,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5_040.0,
+];
+
+/// `c[0] + r (c[1] + r (c[2] + ...))`, by Horner's rule from the last coefficient.
+#[inline(always)]
+fn horner<T>(c: &[T], r: T) -> T
+where
+    T: Copy + Default + core::ops::Add<Output = T> + core::ops::Mul<Output = T>,
+{
+    c.iter().rev().fold(T::default(), |acc, &ci| ci + r * acc)
+}
+
 /// `exp(x)` for `f64`; see the module's documentation for the method and the bound.
 #[inline]
 pub fn exp(x: f64) -> f64 {
@@ -46,19 +80,7 @@ pub fn exp(x: f64) -> f64 {
     // The integer k from the sum's bits (exact, |k| < 2^51).
     let k = (shifted.to_bits().wrapping_sub(SHIFTER.to_bits())) as i64;
     let r = (xc - kf * LN2_HI) - kf * LN2_LO;
-    // (exp(r) - 1 - r) / r^2 = sum 1/(n+2)! r^n, n = 0..=11.
-    let p = 1.0 / 2.0
-        + r * (1.0 / 6.0
-            + r * (1.0 / 24.0
-                + r * (1.0 / 120.0
-                    + r * (1.0 / 720.0
-                        + r * (1.0 / 5_040.0
-                            + r * (1.0 / 40_320.0
-                                + r * (1.0 / 362_880.0
-                                    + r * (1.0 / 3_628_800.0
-                                        + r * (1.0 / 39_916_800.0
-                                            + r * (1.0 / 479_001_600.0
-                                                + r * (1.0 / 6_227_020_800.0)))))))))));
+    let p = horner(&TAYLOR, r);
     let e_r = 1.0 + (r + r * r * p);
     // 2^k = 2^k1 2^k2, each a normal power of two.
     let k1 = k >> 1;
@@ -89,9 +111,7 @@ pub fn exp_f32(x: f32) -> f32 {
     let kf = shifted - SHIFTER;
     let k = (shifted.to_bits().wrapping_sub(SHIFTER.to_bits())) as i32;
     let r = (xc - kf * LN2_HI_F32) - kf * LN2_LO_F32;
-    let p = 1.0 / 2.0
-        + r * (1.0 / 6.0
-            + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5_040.0)))));
+    let p = horner(&TAYLOR_F32, r);
     let e_r = 1.0 + (r + r * r * p);
     let k1 = k >> 1;
     let k2 = k - k1;
@@ -140,7 +160,11 @@ mod tests {
         assert!(worst <= 1, "largest difference from libm: {worst} ulp");
         // Most results are the same double as libm's (about 97 %: 39,354 of 1,200,003
         // differ, by 1 ulp).
-        assert!(off < 3 * n / 20, "{off} of {} results differ from libm", 3 * n);
+        assert!(
+            off < 3 * n / 20,
+            "{off} of {} results differ from libm",
+            3 * n
+        );
     }
 
     /// The split constants are fdlibm's, bit for bit.

@@ -98,8 +98,7 @@ impl LugreAxis {
     #[inline]
     pub fn rate(&self, v: f64) -> f64 {
         let x = v / self.vs;
-        libm::fabs(v) * self.sigma0
-            / (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x))
+        libm::fabs(v) * self.sigma0 / (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x))
     }
 
     /// [`eval`](Self::eval) given the relaxation [`rate`](Self::rate) `|v| / g(v)`:
