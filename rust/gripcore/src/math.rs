@@ -64,7 +64,10 @@ fn horner<T>(c: &[T], r: T) -> T
 where
     T: Copy + Default + core::ops::Add<Output = T> + core::ops::Mul<Output = T>,
 {
-    c.iter().rev().fold(T::default(), |acc, &ci| ci + r * acc)
+    match c.split_last() {
+        Some((&last, rest)) => rest.iter().rev().fold(last, |acc, &ci| ci + r * acc),
+        None => T::default(),
+    }
 }
 
 /// `exp(x)` for `f64`; see the module's documentation for the method and the bound.
