@@ -100,9 +100,8 @@ class Result:
         missing = [k for k in ("t", "weights_norm", "metrics", *QUANTITIES) if k not in data]
         if missing:
             raise ValueError(f"simulation output lacks {', '.join(missing)}")
-        self.config: Config = config
-        self.t = np.asarray(data["t"], dtype=np.float64).reshape(-1)
-        n = self.t.shape[0]
+        t = np.asarray(data["t"], dtype=np.float64).reshape(-1)
+        n = t.shape[0]
         arrays: dict[str, np.ndarray] = {}
         for key in QUANTITIES:
             arr = np.asarray(data[key], dtype=np.float64)
@@ -111,6 +110,39 @@ class Result:
                     f"simulation output {key!r} has shape {arr.shape}, expected {(n, N_AXES)}"
                 )
             arrays[key] = arr
+        weights_norm = np.asarray(data["weights_norm"], dtype=np.float64).reshape(-1)
+        if weights_norm.shape != (n,):
+            raise ValueError(
+                f"simulation output 'weights_norm' has shape {weights_norm.shape}, "
+                f"expected {(n,)}"
+            )
+        metrics = {str(k): _metric_value(v) for k, v in dict(data["metrics"]).items()}
+        div = data.get("divergence")
+        if div is not None:
+            div = {"t": float(div["t"]), "axis": int(div["axis"]),
+                   "quantity": str(div["quantity"]), "message": str(div.get("message", ""))}
+        warns = tuple(str(w) for w in data.get("warnings") or ())
+        self._assign(config, t, arrays, weights_norm, metrics, div, warns)
+
+    @classmethod
+    def _from_core(cls, out: Mapping[str, Any], config: Config) -> Result:
+        """``Result(out, config)`` of a dict fresh from the core, without the checks and
+        copies: its arrays are new float64 arrays of the right shapes, its metrics new
+        floats and arrays, its divergence and warnings of the right types (a test compares
+        the two attribute by attribute). Saves most of a batch's per-run Python time."""
+        div = out["divergence"]
+        if div is not None:
+            div = {k: div[k] for k in ("t", "axis", "quantity", "message")}
+        res = cls.__new__(cls)
+        res._assign(config, out["t"], out, out["weights_norm"], dict(out["metrics"]), div,
+                    tuple(out["warnings"]))
+        return res
+
+    def _assign(self, config: Config, t: np.ndarray, arrays: Mapping[str, Any],
+                weights_norm: np.ndarray, metrics: dict[str, Any],
+                divergence: dict[str, Any] | None, warns: tuple[str, ...]) -> None:
+        self.config: Config = config
+        self.t = t
         self.q = arrays["q"]
         self.q_des = arrays["q_des"]
         self.v = arrays["v"]
@@ -122,27 +154,10 @@ class Result:
         self.f_true = arrays["f_true"]
         self.f_hat = arrays["f_hat"]
         self.tau_parts: dict[str, np.ndarray] = {p: arrays[f"tau_{p}"] for p in TAU_PARTS}
-        self.weights_norm = np.asarray(data["weights_norm"], dtype=np.float64).reshape(-1)
-        if self.weights_norm.shape != (n,):
-            raise ValueError(
-                f"simulation output 'weights_norm' has shape {self.weights_norm.shape}, "
-                f"expected {(n,)}"
-            )
-        self.metrics: dict[str, float | np.ndarray] = {
-            str(k): _metric_value(v) for k, v in dict(data["metrics"]).items()
-        }
-        div = data.get("divergence")
-        self.divergence: dict[str, Any] | None = (
-            None
-            if div is None
-            else {
-                "t": float(div["t"]),
-                "axis": int(div["axis"]),
-                "quantity": str(div["quantity"]),
-                "message": str(div.get("message", "")),
-            }
-        )
-        self.warnings: tuple[str, ...] = tuple(str(w) for w in data.get("warnings") or ())
+        self.weights_norm = weights_norm
+        self.metrics: dict[str, float | np.ndarray] = metrics
+        self.divergence: dict[str, Any] | None = divergence
+        self.warnings: tuple[str, ...] = warns
 
     # ------------------------------------------------------------------ derived
 

@@ -20,7 +20,7 @@ from . import _core
 from ._sources import ConfigLike, coerce_config
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, SimulationDiverged, in_context
-from .result import QUANTITIES, TAU_PARTS, Result
+from .result import QUANTITIES, Result
 
 __all__ = ["ON_ERROR", "ConfigLike", "coerce_config", "run_many", "simulate", "simulate_many"]
 
@@ -30,36 +30,11 @@ _CORE_KEYS = frozenset(("t", "weights_norm", "metrics", "divergence", "steps", "
 
 
 def _result(out: Mapping[str, Any], cfg: Config) -> Result:
-    """``Result(out, cfg)`` of an output dict of the core, without ``Result``'s checks
-    and copies: the core's arrays are fresh float64 arrays of the right shapes and its
-    metrics fresh floats and arrays, taken as they are (that saves most of a batch's
-    per-run Python time). The same attributes with the same values (a test compares it
-    with ``Result(out, cfg)``); anything else goes through ``Result(out, cfg)``."""
+    """The Result of an output of the core: without checks when it is the core's own dict
+    (:meth:`Result._from_core`), else through ``Result(out, cfg)``."""
     if type(out) is not dict or out.keys() != _CORE_KEYS:
         return Result(out, cfg)
-    res = Result.__new__(Result)
-    res.config = cfg
-    res.t = out["t"]
-    res.q = out["q"]
-    res.q_des = out["q_des"]
-    res.v = out["v"]
-    res.v_des = out["v_des"]
-    res.z = out["z"]
-    res.force = out["force"]
-    res.force_des = out["force_des"]
-    res.tau = out["tau"]
-    res.f_true = out["f_true"]
-    res.f_hat = out["f_hat"]
-    res.tau_parts = {p: out[f"tau_{p}"] for p in TAU_PARTS}
-    res.weights_norm = out["weights_norm"]
-    res.metrics = dict(out["metrics"])
-    div = out["divergence"]
-    res.divergence = None if div is None else {
-        "t": div["t"], "axis": div["axis"], "quantity": div["quantity"],
-        "message": div["message"],
-    }
-    res.warnings = tuple(out["warnings"])
-    return res
+    return Result._from_core(out, cfg)
 
 
 def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
