@@ -27,28 +27,28 @@ pub trait State: Copy + core::fmt::Debug {
 }
 
 impl State for f64 {
-    #[inline]
+    #[inline(always)]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         self + a * d
     }
-    #[inline]
+    #[inline(always)]
     fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         *y = self + a * k;
         *acc = self + b * k;
     }
-    #[inline]
+    #[inline(always)]
     fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         *y = self + a * k;
         *acc += b * k;
     }
-    #[inline]
+    #[inline(always)]
     fn accumulate(acc: &mut Self, b: f64, k: &Self) {
         *acc += b * k;
     }
     fn first_non_finite(&self) -> Option<usize> {
         (!self.is_finite()).then_some(0)
     }
-    #[inline]
+    #[inline(always)]
     fn all_finite(&self) -> bool {
         self.is_finite()
     }
@@ -56,20 +56,20 @@ impl State for f64 {
 
 /// Whether every value of `x` is finite, with one comparison per value folded by `&`
 /// (no early exit: the loop vectorises).
-#[inline]
+#[inline(always)]
 pub fn all_finite<T: Real>(x: &[T]) -> bool {
     x.iter().fold(true, |ok, v| ok & v.is_finite())
 }
 
 impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
-    #[inline]
+    #[inline(always)]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         let a = T::of(a);
         let mut out = *self;
         out.zip_apply(d, |o, di| *o += a * di);
         out
     }
-    #[inline]
+    #[inline(always)]
     fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         let (a, b) = (T::of(a), T::of(b));
         let outs = y.as_mut_slice().iter_mut().zip(acc.as_mut_slice());
@@ -78,7 +78,7 @@ impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
             *ci = xi + b * ki;
         }
     }
-    #[inline]
+    #[inline(always)]
     fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         let (a, b) = (T::of(a), T::of(b));
         let outs = y.as_mut_slice().iter_mut().zip(acc.as_mut_slice());
@@ -87,7 +87,7 @@ impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
             *ci += b * ki;
         }
     }
-    #[inline]
+    #[inline(always)]
     fn accumulate(acc: &mut Self, b: f64, k: &Self) {
         let b = T::of(b);
         for (ci, &ki) in acc.as_mut_slice().iter_mut().zip(k.as_slice()) {
@@ -97,25 +97,25 @@ impl<T: Real, const R: usize, const C: usize> State for SMatrix<T, R, C> {
     fn first_non_finite(&self) -> Option<usize> {
         self.iter().position(|x| !x.to_f64().is_finite())
     }
-    #[inline]
+    #[inline(always)]
     fn all_finite(&self) -> bool {
         all_finite(self.as_slice())
     }
 }
 
 impl State for () {
-    #[inline]
+    #[inline(always)]
     fn axpy(&self, _: f64, _: &Self) -> Self {}
-    #[inline]
+    #[inline(always)]
     fn split(&self, _: &Self, _: f64, _: f64, _: &mut Self, _: &mut Self) {}
-    #[inline]
+    #[inline(always)]
     fn advance(&self, _: &Self, _: f64, _: f64, _: &mut Self, _: &mut Self) {}
-    #[inline]
+    #[inline(always)]
     fn accumulate(_: &mut Self, _: f64, _: &Self) {}
     fn first_non_finite(&self) -> Option<usize> {
         None
     }
-    #[inline]
+    #[inline(always)]
     fn all_finite(&self) -> bool {
         true
     }
@@ -154,7 +154,7 @@ impl<A: State, B: State> State for (A, B) {
 
 /// One classical RK4 step of `x' = f(c, x)` from `x` with step `h`, where `c` is the
 /// stage's time offset within the step (0, h/2, h).
-#[inline]
+#[inline(always)]
 pub fn rk4<S: State>(x: &S, h: f64, mut f: impl FnMut(f64, &S) -> S) -> S {
     let k1 = f(0.0, x);
     rk4_with_k1(x, h, k1, f)
@@ -162,10 +162,17 @@ pub fn rk4<S: State>(x: &S, h: f64, mut f: impl FnMut(f64, &S) -> S) -> S {
 
 /// RK4 with the first stage `k1 = f(0, x)` already evaluated (the closed loop evaluates it
 /// anyway to log and measure the sample).
-#[inline]
+#[inline(always)]
 pub fn rk4_with_k1<S: State>(x: &S, h: f64, k1: S, mut f: impl FnMut(f64, &S) -> S) -> S {
     let (mut k, mut y, mut out) = (k1, *x, *x);
-    rk4_in_place(x, h, &mut k, &mut y, &mut out, |c, y, k| *k = f(c, y));
+    rk4_in_place(
+        x,
+        h,
+        &mut k,
+        &mut y,
+        &mut out,
+        |c: f64, y: &S, k: &mut S| *k = f(c, y),
+    );
     out
 }
 
@@ -179,29 +186,45 @@ pub fn rk4_with_k1<S: State>(x: &S, h: f64, k1: S, mut f: impl FnMut(f64, &S) ->
 /// x(t + h) = x + h/6 k1 + 2h/6 k2 + 2h/6 k3 + h/6 k4      (written to `out`)
 /// ```
 ///
-/// `f(c, y, k)` writes the rate at the stage point `y` into `k`; `k` and `y` are
+/// `f.rate(c, y, k)` writes the rate at the stage point `y` into `k`; `k` and `y` are
 /// scratch. The stage points and the sum are formed in four passes over the state with
 /// the operations of `x.axpy(h/6, k1).axpy(2h/6, k2).axpy(2h/6, k3).axpy(h/6, k4)` in
 /// that order, so the result is that of [`rk4_with_k1`] to the bit.
-#[inline]
+#[inline(always)]
 pub fn rk4_in_place<S: State>(
     x: &S,
     h: f64,
     k: &mut S,
     y: &mut S,
     out: &mut S,
-    mut f: impl FnMut(f64, &S, &mut S),
+    mut f: impl Rate<S>,
 ) {
     let half = 0.5 * h;
     let sixth = h / 6.0;
     let third = 2.0 * sixth;
     x.split(k, half, sixth, y, out);
-    f(half, y, k);
+    f.rate(half, y, k);
     x.advance(k, half, third, y, out);
-    f(half, y, k);
+    f.rate(half, y, k);
     x.advance(k, h, third, y, out);
-    f(h, y, k);
+    f.rate(h, y, k);
     S::accumulate(out, sixth, k);
+}
+
+/// The right-hand side of [`rk4_in_place`]: `rate(c, y, k)` writes the rate at the stage
+/// point `y`, `c` after the step's start, into `k`. A closure is one; the sampled loop's
+/// plant stages are a type of their own, whose `rate` is always inlined (a closure's body
+/// cannot be marked, and a call per stage cost that loop 5 %).
+pub trait Rate<S> {
+    /// The rate at `y`, time offset `c`, into `k`.
+    fn rate(&mut self, c: f64, y: &S, k: &mut S);
+}
+
+impl<S, F: FnMut(f64, &S, &mut S)> Rate<S> for F {
+    #[inline(always)]
+    fn rate(&mut self, c: f64, y: &S, k: &mut S) {
+        self(c, y, k)
+    }
 }
 
 #[cfg(test)]

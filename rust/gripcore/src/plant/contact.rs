@@ -14,7 +14,7 @@ pub struct Contact {
 
 impl Contact {
     /// Contact force `lambda` (Section IV), N.
-    #[inline]
+    #[inline(always)]
     pub fn force(&self, q: &Vector6) -> Vector6 {
         let mut lambda = Vector6::zeros();
         let inputs = q
@@ -28,7 +28,7 @@ impl Contact {
     }
 
     /// Which axes are in contact at `q`: `q > qs` where `ks > 0`.
-    #[inline]
+    #[inline(always)]
     pub fn touching(&self, q: &Vector6) -> [bool; crate::AXES] {
         let mut on = [false; crate::AXES];
         let inputs = q
@@ -45,7 +45,7 @@ impl Contact {
     /// `touching` (continued smoothly a little past `qs`, as an integrator step that
     /// meets the contact needs), else 0; and what the force sensor reads, the same but at
     /// least the smallest positive number where touching (so the force gate sees contact).
-    #[inline]
+    #[inline(always)]
     pub fn force_on_side(&self, q: &Vector6, touching: &[bool; crate::AXES]) -> (Vector6, Vector6) {
         let (mut lambda, mut sensed) = (Vector6::zeros(), Vector6::zeros());
         let inputs = touching.iter().zip(
@@ -64,7 +64,7 @@ impl Contact {
     }
 
     /// Penetration `max(q - qs, 0)` per axis, m.
-    #[inline]
+    #[inline(always)]
     pub fn penetration(&self, q: &Vector6) -> Vector6 {
         (q - self.points).map(|d| d.max(0.0))
     }

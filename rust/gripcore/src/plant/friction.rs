@@ -42,14 +42,14 @@ pub struct LugreAxis<T: Real = f64> {
 
 impl<T: Real> LugreAxis<T> {
     /// `g(v) = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3), m.
-    #[inline]
+    #[inline(always)]
     pub fn g(&self, v: T) -> T {
         let x = v / self.vs;
         (self.fc + (self.fs - self.fc) * (-x * x).exponential()) / self.sigma0
     }
 
     /// Bristle rate `z' = v - |v| z / g(v)` (3.2), m/s.
-    #[inline]
+    #[inline(always)]
     pub fn bristle_rate(&self, v: T, z: T) -> T {
         v - v.abs() / self.g(v) * z
     }
@@ -88,14 +88,14 @@ impl LugreAxis {
     /// Friction force and bristle rate at velocity `v` and bristle state `z`:
     /// `z' = v - |v| z / g(v)` and `F = sigma0 z + sigma1 z' + fv v` (standard sign), or
     /// as printed, `F = -(sigma0 - sigma1 |v| / g) z + (sigma1 + fv) v` (3.2).
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, v: f64, z: f64, sign: FrictionSign) -> (f64, f64) {
         self.eval_at_rate(v, z, self.rate(v), sign)
     }
 
     /// The bristles' relaxation rate `|v| / g(v)` of (3.2), 1/s, with one division:
     /// `g = (fc + (fs - fc) exp(-(v/vs)^2)) / sigma0` (3.3).
-    #[inline]
+    #[inline(always)]
     pub fn rate(&self, v: f64) -> f64 {
         let x = v / self.vs;
         libm::fabs(v) * self.sigma0 / (self.fc + (self.fs - self.fc) * crate::math::exp(-x * x))
@@ -103,14 +103,14 @@ impl LugreAxis {
 
     /// [`eval`](Self::eval) given the relaxation [`rate`](Self::rate) `|v| / g(v)`:
     /// `z' = v - rate z` (3.2) and the force.
-    #[inline]
+    #[inline(always)]
     pub fn eval_at_rate(&self, v: f64, z: f64, rate: f64, sign: FrictionSign) -> (f64, f64) {
         let z_dot = v - rate * z;
         let force = self.force(v, z, z_dot, rate, sign);
         (force, z_dot)
     }
 
-    #[inline]
+    #[inline(always)]
     fn force(&self, v: f64, z: f64, z_dot: f64, rate: f64, sign: FrictionSign) -> f64 {
         match sign {
             FrictionSign::Standard => self.sigma0 * z + self.sigma1 * z_dot + self.fv * v,
@@ -122,7 +122,7 @@ impl LugreAxis {
 }
 
 /// `sgn(v)` with `sgn(0) = 0`.
-#[inline]
+#[inline(always)]
 pub(crate) fn signum0(v: f64) -> f64 {
     if v > 0.0 {
         1.0
@@ -151,7 +151,7 @@ pub enum Friction {
 impl Friction {
     /// Friction force `F` (opposing motion in the standard convention) and bristle rate
     /// `z'` of every axis.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, v: &Vector6, z: &Vector6) -> (Vector6, Vector6) {
         let mut force = Vector6::zeros();
         let mut z_dot = Vector6::zeros();

@@ -29,7 +29,7 @@ impl PlantState {
 }
 
 impl State for PlantState {
-    #[inline]
+    #[inline(always)]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         PlantState {
             q: self.q.axpy(a, &d.q),
@@ -37,19 +37,19 @@ impl State for PlantState {
             z: self.z.axpy(a, &d.z),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn split(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         self.q.split(&k.q, a, b, &mut y.q, &mut acc.q);
         self.v.split(&k.v, a, b, &mut y.v, &mut acc.v);
         self.z.split(&k.z, a, b, &mut y.z, &mut acc.z);
     }
-    #[inline]
+    #[inline(always)]
     fn advance(&self, k: &Self, a: f64, b: f64, y: &mut Self, acc: &mut Self) {
         self.q.advance(&k.q, a, b, &mut y.q, &mut acc.q);
         self.v.advance(&k.v, a, b, &mut y.v, &mut acc.v);
         self.z.advance(&k.z, a, b, &mut y.z, &mut acc.z);
     }
-    #[inline]
+    #[inline(always)]
     fn accumulate(acc: &mut Self, b: f64, k: &Self) {
         Vector6::accumulate(&mut acc.q, b, &k.q);
         Vector6::accumulate(&mut acc.v, b, &k.v);
@@ -61,7 +61,7 @@ impl State for PlantState {
             .or(self.v.first_non_finite())
             .or(self.z.first_non_finite())
     }
-    #[inline]
+    #[inline(always)]
     fn all_finite(&self) -> bool {
         self.q.all_finite() & self.v.all_finite() & self.z.all_finite()
     }
@@ -94,7 +94,7 @@ pub struct PlantEval {
 
 impl Gripper {
     /// Friction and contact at a state: everything of the right-hand side but the torque.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&self, x: &PlantState) -> PlantEval {
         let (friction, z_dot) = self.friction.eval(&x.v, &x.z);
         PlantEval {
@@ -106,7 +106,7 @@ impl Gripper {
 
     /// State derivative (3.6) written into `out`: `q' = v`, `M v' = tau - F - lambda - tau_d`,
     /// `z'` from LuGre.
-    #[inline]
+    #[inline(always)]
     pub fn derivative_into(
         &self,
         x: &PlantState,
@@ -121,7 +121,7 @@ impl Gripper {
     }
 
     /// State derivative (3.6): `q' = v`, `M v' = tau - F - lambda - tau_d`, `z'` from LuGre.
-    #[inline]
+    #[inline(always)]
     pub fn derivative(
         &self,
         x: &PlantState,

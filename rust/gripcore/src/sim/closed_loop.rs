@@ -17,7 +17,7 @@ use super::switches::{Modes, Switches};
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
-use crate::integrate::{rk4_in_place, State};
+use crate::integrate::{rk4_in_place, Rate, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
@@ -31,6 +31,23 @@ struct Sensed {
 
 /// The joined state of plant and controller (continuous mode).
 pub(super) type Joined<C> = (PlantState, <C as Controller>::State);
+
+/// The plant's stages under a held torque (sampled mode), from `t`.
+#[derive(Clone, Copy)]
+struct Held<'a, C: Controller> {
+    closed_loop: &'a ClosedLoop<C>,
+    t: f64,
+    tau: &'a Vector6,
+    draw: &'a Draw,
+}
+
+impl<C: Controller> Rate<PlantState> for Held<'_, C> {
+    #[inline(always)]
+    fn rate(&mut self, c: f64, y: &PlantState, k: &mut PlantState) {
+        let l = self.closed_loop;
+        l.plant_rate(self.t + c, y, &l.plant.eval(y), self.tau, self.draw, k)
+    }
+}
 
 /// A closed-loop simulation. Parameters (plant, reference, timing) apart from state
 /// (plant state, controller state, step count).
@@ -184,9 +201,10 @@ impl<C: Controller> ClosedLoop<C> {
     ) -> Joined<C> {
         let (mut k, mut y, mut out) = (*x, *x, *x);
         self.joined_rate(t, x, draw, Some(modes), &mut k);
-        rk4_in_place(x, h, &mut k, &mut y, &mut out, |c, y, k| {
+        let stages = |c: f64, y: &Joined<C>, k: &mut Joined<C>| {
             self.joined_rate(t + c, y, draw, Some(modes), k)
-        });
+        };
+        rk4_in_place(x, h, &mut k, &mut y, &mut out, stages);
         out
     }
 
@@ -238,9 +256,10 @@ impl<C: Controller> ClosedLoop<C> {
                 );
                 self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut k.0);
                 let frozen = locate.then_some(&modes);
-                rk4_in_place(&x, h, &mut k, &mut y, &mut next, |c, y, k| {
+                let stages = |c: f64, y: &Joined<C>, k: &mut Joined<C>| {
                     self.joined_rate(t + c, y, draw, frozen, k)
-                });
+                };
+                rk4_in_place(&x, h, &mut k, &mut y, &mut next, stages);
                 let mut modes = modes;
                 if locate {
                     self.meet_switches(t, h, &x, &mut next, draw, &mut modes);
@@ -261,20 +280,21 @@ impl<C: Controller> ClosedLoop<C> {
                 let hs = h / f64::from(self.sim.substeps);
                 let (mut y, mut k, mut stage) = (x, x, x);
                 self.plant_rate(t, &x, &s.plant, &cmd.tau, draw, &mut k);
-                let rate = |t: f64, y: &PlantState, k: &mut PlantState| {
-                    self.plant_rate(t, y, &self.plant.eval(y), &cmd.tau, draw, k)
-                };
                 for j in 0..self.sim.substeps {
                     let t0 = t + f64::from(j) * hs;
+                    let held = Held {
+                        closed_loop: self,
+                        t: t0,
+                        tau: &cmd.tau,
+                        draw,
+                    };
                     if j > 0 {
                         // k1 of this substep, at the end of the last one (and at its time).
                         let last = t + f64::from(j - 1) * hs;
-                        rate(last + hs, &y, &mut k);
+                        Held { t: last, ..held }.rate(hs, &y, &mut k);
                     }
                     let from = y;
-                    rk4_in_place(&from, hs, &mut k, &mut stage, &mut y, |c, y, k| {
-                        rate(t0 + c, y, k)
-                    });
+                    rk4_in_place(&from, hs, &mut k, &mut stage, &mut y, held);
                 }
                 self.plant_state = y;
                 cmd

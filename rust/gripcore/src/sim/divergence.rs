@@ -66,7 +66,7 @@ pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Diverge
 
 /// Whether every value of `v` lies within `bound`: `|a| <= bound` is false for NaN, so
 /// this is "no `a` with `a.is_nan() || a.abs() > bound`" without a branch per value.
-#[inline]
+#[inline(always)]
 pub(super) fn within(v: &Vector6, bound: f64) -> bool {
     v.as_slice()
         .iter()
