@@ -230,7 +230,12 @@ def table(rows: List[Row]) -> str:
             rel, faster = "1 (baseline)", ""
         else:
             rel = f"{r.ratio:.2f} [{r.lo:.2f}, {r.hi:.2f}]"
-            faster = f"{r.ratio:.2f}x" if r.ratio >= 1 else f"**loses: {1 / r.ratio:.2f}x slower**"
+            if round(r.ratio, 2) == 1:
+                faster = "even"
+            elif r.ratio > 1:
+                faster = f"{r.ratio:.2f}x"
+            else:
+                faster = f"**loses: {1 / r.ratio:.2f}x slower**"
         tool = r.tool + (f" ({r.note})" if r.note else "")
         agree = "" if r.agreement is None else f"{r.agreement:.1e}"
         out.append(f"| {r.controller} | {r.work} | {tool} | {agree} | {fmt_time(r.median)} | "

@@ -70,66 +70,55 @@ where
     }
 }
 
-/// `exp(x)` for `f64`; see the module's documentation for the method and the bound.
-#[inline]
-pub fn exp(x: f64) -> f64 {
-    const LOG2_E: f64 = core::f64::consts::LOG2_E;
-    // 1.5 * 2^52: adding it rounds to an integer, held in the low bits of the sum.
-    const SHIFTER: f64 = 6_755_399_441_055_744.0;
-    // exp(710) overflows and exp(-746) rounds to 0; clamping keeps k in [-1077, 1025].
-    let xc = x.clamp(-746.0, 710.0);
-    let shifted = xc * LOG2_E + SHIFTER;
-    let kf = shifted - SHIFTER;
-    // The integer k from the sum's bits (exact, |k| < 2^51).
-    let k = (shifted.to_bits().wrapping_sub(SHIFTER.to_bits())) as i64;
-    let r = (xc - kf * LN2_HI) - kf * LN2_LO;
-    let p = horner(&TAYLOR, r);
-    let e_r = 1.0 + (r + r * r * p);
-    // 2^k = 2^k1 2^k2, each a normal power of two.
-    let k1 = k >> 1;
-    let k2 = k - k1;
-    let y = e_r * pow2(k1) * pow2(k2);
-    if x.is_nan() {
-        x
-    } else {
-        y
-    }
+/// `exp` in one precision, by the method of the module's documentation. `$int` and `$bits`
+/// are the signed and unsigned integers of `$t`'s width; `$shifter` is 1.5 times 2 to the
+/// mantissa's bits (adding it rounds to an integer, held in the sum's low bits); `$lo, $hi`
+/// is the clamp that keeps `k` within two normal powers of two; `$ln2_hi + $ln2_lo` is the
+/// split of ln 2 and `$taylor` the polynomial's coefficients.
+macro_rules! exp_in {
+    ($(#[$doc:meta])* $name:ident: $t:ident, $int:ident, $bits:ident, shifter $shifter:expr,
+     clamp $lo:expr, $hi:expr, ln2 $ln2_hi:expr, $ln2_lo:expr, taylor $taylor:expr) => {
+        $(#[$doc])*
+        #[inline]
+        pub fn $name(x: $t) -> $t {
+            const SHIFTER: $t = $shifter;
+            let xc = x.clamp($lo, $hi);
+            let shifted = xc * core::$t::consts::LOG2_E + SHIFTER;
+            let kf = shifted - SHIFTER;
+            // The integer k from the sum's bits (exact: |k| is far below the mantissa's range).
+            let k = (shifted.to_bits().wrapping_sub(SHIFTER.to_bits())) as $int;
+            let r = (xc - kf * $ln2_hi) - kf * $ln2_lo;
+            let p = horner(&$taylor, r);
+            let e_r = 1.0 + (r + r * r * p);
+            // 2^k = 2^k1 2^k2, each a normal power of two, built from its exponent bits.
+            let k1 = k >> 1;
+            let k2 = k - k1;
+            let bias = $t::MAX_EXP as $int - 1;
+            let pow2 = |k: $int| {
+                $t::from_bits(((k + bias) as $bits) << ($t::MANTISSA_DIGITS - 1))
+            };
+            let y = e_r * pow2(k1) * pow2(k2);
+            if x.is_nan() {
+                x
+            } else {
+                y
+            }
+        }
+    };
 }
 
-/// `2^k` for `-1022 <= k <= 1023`, from its bits.
-#[inline(always)]
-fn pow2(k: i64) -> f64 {
-    f64::from_bits(((k + 1023) as u64) << 52)
+exp_in! {
+    /// `exp(x)` for `f64`; see the module's documentation for the method and the bound.
+    /// exp(710) overflows and exp(-746) rounds to 0: clamping keeps k in [-1077, 1025].
+    exp: f64, i64, u64, shifter 6_755_399_441_055_744.0, clamp -746.0, 710.0,
+    ln2 LN2_HI, LN2_LO, taylor TAYLOR
 }
 
-/// `exp(x)` for `f32` (firmware controllers); the same method in single precision.
-#[inline]
-pub fn exp_f32(x: f32) -> f32 {
-    const LOG2_E: f32 = core::f32::consts::LOG2_E;
-    // 1.5 * 2^23.
-    const SHIFTER: f32 = 12_582_912.0;
-    // exp(89) overflows and exp(-104) rounds to 0: k stays in [-151, 129].
-    let xc = x.clamp(-104.0, 89.0);
-    let shifted = xc * LOG2_E + SHIFTER;
-    let kf = shifted - SHIFTER;
-    let k = (shifted.to_bits().wrapping_sub(SHIFTER.to_bits())) as i32;
-    let r = (xc - kf * LN2_HI_F32) - kf * LN2_LO_F32;
-    let p = horner(&TAYLOR_F32, r);
-    let e_r = 1.0 + (r + r * r * p);
-    let k1 = k >> 1;
-    let k2 = k - k1;
-    let y = e_r * pow2_f32(k1) * pow2_f32(k2);
-    if x.is_nan() {
-        x
-    } else {
-        y
-    }
-}
-
-/// `2^k` for `-126 <= k <= 127`, from its bits.
-#[inline(always)]
-fn pow2_f32(k: i32) -> f32 {
-    f32::from_bits(((k + 127) as u32) << 23)
+exp_in! {
+    /// `exp(x)` for `f32` (firmware controllers); the same method in single precision.
+    /// exp(89) overflows and exp(-104) rounds to 0: k stays in [-151, 129].
+    exp_f32: f32, i32, u32, shifter 12_582_912.0, clamp -104.0, 89.0,
+    ln2 LN2_HI_F32, LN2_LO_F32, taylor TAYLOR_F32
 }
 
 #[cfg(test)]
