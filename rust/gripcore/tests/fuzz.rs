@@ -553,7 +553,9 @@ struct Inputs {
 }
 
 fn inputs(v: impl Strategy<Value = f64> + Clone + 'static) -> impl Strategy<Value = Inputs> {
-    let six = || vec6(v.clone());
+    // Boxed: thirteen unboxed value trees of the extreme-value union made one frame of
+    // `new_tree` overflow a test thread's 2 MiB stack in an optimised build.
+    let six = || vec6(v.clone()).boxed();
     (
         (six(), six(), six(), six(), six()),
         (six(), six(), six(), six()),

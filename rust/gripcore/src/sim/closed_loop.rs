@@ -9,14 +9,16 @@
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
 use super::disturbance::{Draw, Environment};
-use super::divergence::{sample_divergence, weights_overflow, within};
+use super::divergence::{
+    controller_fault, divergence_at, first_bad, sample_divergence, weights_overflow, within,
+};
 use super::log::Record;
 use super::params::{Params, SimParams};
 use super::reference::Reference;
 use super::switches::{Modes, Switches};
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
-use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
+use crate::error::{Divergence, Quantity, POSITION_BOUND};
 use crate::integrate::{rk4_in_place, Rate, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
@@ -327,34 +329,12 @@ impl<C: Controller> ClosedLoop<C> {
         if fine && weights_overflow(&self.controller).is_none() {
             return None;
         }
-        let bad = |v: &Vector6, bound: f64| v.iter().position(|a| a.is_nan() || a.abs() > bound);
-        let found = bad(&x.q, POSITION_BOUND)
+        let found = first_bad(&x.q, POSITION_BOUND)
             .map(|i| (i, Quantity::Position))
-            .or_else(|| bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))
-            .or_else(|| bad(&x.z, f64::MAX).map(|i| (i, Quantity::Bristle)))
-            .or_else(|| {
-                self.controller
-                    .state
-                    .first_non_finite()
-                    .map(|i| (i % crate::AXES, Quantity::Controller))
-            })
-            .or_else(|| weights_overflow(&self.controller));
-        found.map(|(axis, quantity)| {
-            let finite = match quantity {
-                Quantity::Position => x.q.get(axis).is_some_and(|q| q.is_finite()),
-                _ => false,
-            };
-            Divergence {
-                t,
-                axis,
-                quantity,
-                reason: if finite {
-                    Reason::OutOfBounds
-                } else {
-                    Reason::NotFinite
-                },
-            }
-        })
+            .or_else(|| first_bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))
+            .or_else(|| first_bad(&x.z, f64::MAX).map(|i| (i, Quantity::Bristle)))
+            .or_else(|| controller_fault(&self.controller));
+        found.map(|fault| divergence_at(t, fault, &x.q))
     }
 
     /// Advance one step (one control period in sampled mode) and say what happened. At

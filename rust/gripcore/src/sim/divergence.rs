@@ -5,6 +5,7 @@ use super::log::Record;
 use crate::control::sampled::SampledController;
 use crate::control::Controller;
 use crate::error::{Divergence, Quantity, Reason};
+use crate::integrate::State;
 use crate::Vector6;
 
 /// The first non-finite value of a sample, as a divergence at its time: the command and
@@ -79,6 +80,43 @@ pub(super) fn weights_overflow<C: Controller>(
 ) -> Option<(usize, Quantity)> {
     let norm = c.controller.weights_norm(&c.state);
     (!norm.is_finite()).then_some((0, Quantity::Controller))
+}
+
+/// The first axis of `v` that is NaN or beyond `bound` (the search after a failed
+/// fast path).
+pub(super) fn first_bad(v: &Vector6, bound: f64) -> Option<usize> {
+    v.iter().position(|a| a.is_nan() || a.abs() > bound)
+}
+
+/// The controller's state at fault: a non-finite value (its axis) or an overflowing
+/// weights' norm.
+pub(super) fn controller_fault<C: Controller>(
+    c: &SampledController<C>,
+) -> Option<(usize, Quantity)> {
+    c.state
+        .first_non_finite()
+        .map(|i| (i % crate::AXES, Quantity::Controller))
+        .or_else(|| weights_overflow(c))
+}
+
+/// The divergence at `t` of the fault found, where a finite position beyond the bound is
+/// out of bounds and every other fault is a value that stopped being finite.
+pub(super) fn divergence_at(
+    t: f64,
+    (axis, quantity): (usize, Quantity),
+    q: &Vector6,
+) -> Divergence {
+    let finite = quantity == Quantity::Position && q.get(axis).is_some_and(|q| q.is_finite());
+    Divergence {
+        t,
+        axis,
+        quantity,
+        reason: if finite {
+            Reason::OutOfBounds
+        } else {
+            Reason::NotFinite
+        },
+    }
 }
 
 #[cfg(test)]

@@ -16,15 +16,14 @@
 
 use super::closed_loop::Step;
 use super::disturbance::Environment;
-use super::divergence::{sample_divergence, weights_overflow};
+use super::divergence::{controller_fault, divergence_at, first_bad, sample_divergence};
 use super::log::{Record, Sink};
 use super::params::{Params, SimParams};
 use super::reference::Reference;
 use super::run::{drive, Outcome, Stepper};
 use crate::control::sampled::SampledController;
 use crate::control::{f_of_h, Command, Controller, Measurement, Setpoint, Truth};
-use crate::error::{Divergence, Quantity, Reason, POSITION_BOUND};
-use crate::integrate::State;
+use crate::error::{Divergence, Quantity, POSITION_BOUND};
 use crate::plant::{Contact, Plant};
 use crate::Vector6;
 
@@ -45,10 +44,6 @@ pub struct PlantLoop<C: Controller, P: Plant> {
     env: Environment,
     /// Control periods taken.
     pub taken: u64,
-}
-
-fn first_bad(v: &Vector6, bound: f64) -> Option<usize> {
-    v.iter().position(|a| a.is_nan() || a.abs() > bound)
 }
 
 impl<C: Controller, P: Plant> PlantLoop<C, P> {
@@ -91,27 +86,8 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                     .and_then(|x| first_bad(&x.z, f64::MAX))
                     .map(|i| (i, Quantity::Bristle))
             })
-            .or_else(|| {
-                self.controller
-                    .state
-                    .first_non_finite()
-                    .map(|i| (i % crate::AXES, Quantity::Controller))
-            })
-            .or_else(|| weights_overflow(&self.controller));
-        found.map(|(axis, quantity)| {
-            let finite =
-                quantity == Quantity::Position && r.q.get(axis).is_some_and(|q| q.is_finite());
-            Divergence {
-                t,
-                axis,
-                quantity,
-                reason: if finite {
-                    Reason::OutOfBounds
-                } else {
-                    Reason::NotFinite
-                },
-            }
-        })
+            .or_else(|| controller_fault(&self.controller));
+        found.map(|fault| divergence_at(t, fault, &r.q))
     }
 
     /// One control period: read the sensors, update the controller, step the plant under
