@@ -81,7 +81,7 @@ where
     for _ in 0..steps {
         sim.step();
     }
-    let x = sim.plant_state;
+    let x = *sim.plant_state();
     let plant = p.plant();
     let m = Measurement {
         q: x.q,
@@ -96,7 +96,9 @@ where
         desired: p.reference().at(t),
         lambda_d: *p.lambda_d(),
     };
-    (sim.controller, m, truth, s)
+    let mut sc = SampledController::new(*sim.controller(), p.sim().period);
+    sc.state = *sim.controller_state();
+    (sc, m, truth, s)
 }
 
 const TRAINED_AT: f64 = 10.5; // s: past the path's end and the contacts

@@ -211,6 +211,54 @@ pub fn rk4_in_place<S: State>(
     S::accumulate(out, sixth, k);
 }
 
+/// A state stepped in place by [`rk4_in_place`], with the memory a step needs: the state
+/// now, the next one, and the stage's rate and point. A loop over a state of a kilobyte
+/// or more keeps its scratch here rather than initialising it at every step.
+#[derive(Debug, Clone)]
+pub struct InPlace<S> {
+    now: S,
+    next: S,
+    k: S,
+    y: S,
+}
+
+impl<S: State> InPlace<S> {
+    /// Starting from `x`.
+    pub fn new(x: S) -> Self {
+        InPlace {
+            now: x,
+            next: x,
+            k: x,
+            y: x,
+        }
+    }
+
+    /// The state now.
+    #[inline(always)]
+    pub fn now(&self) -> &S {
+        &self.now
+    }
+
+    /// The state now, to change in place.
+    #[inline(always)]
+    pub fn now_mut(&mut self) -> &mut S {
+        &mut self.now
+    }
+
+    /// What [`rk4_in_place`] takes, borrowed apart: the state now, the rate `k` and the
+    /// stage point `y` (scratch), and the next state (written by the step).
+    #[inline(always)]
+    pub fn parts(&mut self) -> (&S, &mut S, &mut S, &mut S) {
+        (&self.now, &mut self.k, &mut self.y, &mut self.next)
+    }
+
+    /// The next state becomes the state now.
+    #[inline(always)]
+    pub fn commit(&mut self) {
+        self.now = self.next;
+    }
+}
+
 /// The right-hand side of [`rk4_in_place`]: `rate(c, y, k)` writes the rate at the stage
 /// point `y`, `c` after the step's start, into `k`. A closure is one; the sampled loop's
 /// plant stages are a type of their own, whose `rate` is always inlined (a closure's body
@@ -289,6 +337,31 @@ mod tests {
             |s: &S| -> Vec<u64> { s.0.iter().chain(s.1.iter()).map(|v| v.to_bits()).collect() };
         assert_eq!(bits(&got), bits(&want));
         assert!(got.all_finite() && got.first_non_finite().is_none());
+    }
+
+    /// Stepping in place gives the by-value steps' states, bit for bit.
+    #[test]
+    fn in_place_stepping_is_the_by_value_step() {
+        let f = |c: f64, y: &Vector2<f64>, k: &mut Vector2<f64>| {
+            *k = Vector2::new(y[1], -libm::sin(y[0]) + c);
+        };
+        let h = 0.05;
+        let mut by_value = Vector2::new(0.4, -0.2);
+        let mut work = InPlace::new(by_value);
+        for _ in 0..5 {
+            by_value = rk4(&by_value, h, |c, y: &Vector2<f64>| {
+                let mut k = Vector2::zeros();
+                f(c, y, &mut k);
+                k
+            });
+            let (x, k, y, next) = work.parts();
+            f(0.0, x, k);
+            rk4_in_place(x, h, k, y, next, f);
+            work.commit();
+            assert_eq!(work.now().map(f64::to_bits), by_value.map(f64::to_bits));
+        }
+        work.now_mut()[0] = 7.0;
+        assert_eq!(work.now()[0], 7.0);
     }
 
     #[test]

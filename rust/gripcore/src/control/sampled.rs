@@ -47,17 +47,29 @@ impl<C: Controller<T>, T: Real> SampledController<C, T> {
         truth: &Truth<T>,
         s: &Setpoint<T>,
     ) -> Command<T> {
-        // Forward Euler, x += period x', in place: the operations of `x.axpy(period, &x')`.
-        let mut rate = self.state;
-        let cmd = self
-            .controller
-            .evaluate_into(&self.state, m, truth, s, &mut rate);
-        C::State::accumulate(&mut self.state, self.period, &rate);
-        cmd
+        tick(&self.controller, &mut self.state, self.period, m, truth, s)
     }
 
     /// Back to the initial state.
     pub fn reset(&mut self) {
         self.state = self.controller.initial_state();
     }
+}
+
+/// One tick of `controller` from `state`: the command to hold, and the state advanced
+/// over `period` by forward Euler in place, `x += period x'` (the operations of
+/// `x.axpy(period, &x')`).
+#[inline]
+pub fn tick<C: Controller<T>, T: Real>(
+    controller: &C,
+    state: &mut C::State,
+    period: f64,
+    m: &Measurement<T>,
+    truth: &Truth<T>,
+    s: &Setpoint<T>,
+) -> Command<T> {
+    let mut rate = *state;
+    let cmd = controller.evaluate_into(state, m, truth, s, &mut rate);
+    C::State::accumulate(state, period, &rate);
+    cmd
 }

@@ -16,10 +16,10 @@ use super::log::Record;
 use super::params::{Params, SimParams};
 use super::reference::Reference;
 use super::switches::{Modes, Switches};
-use crate::control::sampled::SampledController;
+use crate::control::sampled::tick;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, POSITION_BOUND};
-use crate::integrate::{rk4_in_place, Rate, State};
+use crate::integrate::{rk4_in_place, InPlace, Rate, State};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
@@ -37,7 +37,7 @@ pub(super) type Joined<C> = (PlantState, <C as Controller>::State);
 /// The plant's stages under a held torque (sampled mode), from `t`.
 #[derive(Clone, Copy)]
 struct Held<'a, C: Controller> {
-    closed_loop: &'a ClosedLoop<C>,
+    model: &'a Model<C>,
     t: f64,
     tau: &'a Vector6,
     draw: &'a Draw,
@@ -46,15 +46,16 @@ struct Held<'a, C: Controller> {
 impl<C: Controller> Rate<PlantState> for Held<'_, C> {
     #[inline(always)]
     fn rate(&mut self, c: f64, y: &PlantState, k: &mut PlantState) {
-        let l = self.closed_loop;
-        l.plant_rate(self.t + c, y, &l.plant.eval(y), self.tau, self.draw, k)
+        let m = self.model;
+        m.plant_rate(self.t + c, y, &m.plant.eval(y), self.tau, self.draw, k)
     }
 }
 
-/// A closed-loop simulation. Parameters (plant, reference, timing) apart from state
-/// (plant state, controller state, step count).
+/// What a closed loop is, apart from where it is: the plant, the reference and the
+/// desired force, the timing, the environment and the control law. A step's stages read
+/// only this (the environment's draws are taken once a step, before them).
 #[derive(Debug, Clone)]
-pub struct ClosedLoop<C: Controller> {
+pub(super) struct Model<C: Controller> {
     pub(super) plant: Gripper,
     pub(super) reference: Reference,
     pub(super) lambda_d: Vector6,
@@ -62,10 +63,15 @@ pub struct ClosedLoop<C: Controller> {
     pub(super) sim: SimParams,
     pub(super) settling_band: f64,
     pub(super) env: Environment,
-    /// The controller and its state.
-    pub controller: SampledController<C>,
-    /// The plant state.
-    pub plant_state: PlantState,
+    pub(super) controller: C,
+}
+
+/// A closed-loop simulation: its model (parameters) apart from its state (the joined
+/// plant and controller state, stepped in place, the switches' sides and the steps taken).
+#[derive(Debug, Clone)]
+pub struct ClosedLoop<C: Controller> {
+    pub(super) model: Model<C>,
+    state: InPlace<Joined<C>>,
     /// The sides of the switches, frozen over a step (continuous mode, `Locate`).
     pub modes: Modes,
     /// Steps (or control periods) taken.
@@ -90,16 +96,22 @@ impl<C: Controller> ClosedLoop<C> {
     pub fn new(p: &Params, controller: C) -> Self {
         let reference = *p.reference();
         let span = (reference.end - reference.start).amax();
+        let start = (
+            PlantState::at_rest(reference.start),
+            controller.initial_state(),
+        );
         ClosedLoop {
-            plant: *p.plant(),
-            reference,
-            lambda_d: *p.lambda_d(),
-            lambda_gain: p.controller().gains.lambda_gain,
-            sim: *p.sim(),
-            settling_band: if span > 0.0 { 0.02 * span } else { 1e-6 },
-            env: Environment::new(*p.disturbance(), *p.noise(), p.sim().seed),
-            controller: SampledController::new(controller, p.sim().period),
-            plant_state: PlantState::at_rest(reference.start),
+            model: Model {
+                plant: *p.plant(),
+                reference,
+                lambda_d: *p.lambda_d(),
+                lambda_gain: p.controller().gains.lambda_gain,
+                sim: *p.sim(),
+                settling_band: if span > 0.0 { 0.02 * span } else { 1e-6 },
+                env: Environment::new(*p.disturbance(), *p.noise(), p.sim().seed),
+                controller,
+            },
+            state: InPlace::new(start),
             modes: Modes {
                 touching: p.plant().contact.touching(&reference.start),
                 moving: reference.duration > 0.0,
@@ -108,26 +120,32 @@ impl<C: Controller> ClosedLoop<C> {
         }
     }
 
+    /// The plant's state now.
+    pub fn plant_state(&self) -> &PlantState {
+        &self.state.now().0
+    }
+
+    /// The controller's state now.
+    pub fn controller_state(&self) -> &C::State {
+        &self.state.now().1
+    }
+
+    /// The control law (its parameters).
+    pub fn controller(&self) -> &C {
+        &self.model.controller
+    }
+
     /// The sides a step from `t` starts on: the carried ones when switches are located
     /// (a path that ended exactly at `t` has stopped), else those of the state.
     #[inline]
     fn modes_now(&self, locate: bool, t: f64, q: &Vector6) -> Modes {
         if locate {
             Modes {
-                moving: self.modes.moving && t < self.reference.duration,
+                moving: self.modes.moving && t < self.model.reference.duration,
                 ..self.modes
             }
         } else {
-            self.modes_of(t, q)
-        }
-    }
-
-    /// The sides of the switches at a state: what a stage sees when they are not frozen.
-    #[inline]
-    fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
-        Modes {
-            touching: self.plant.contact.touching(q),
-            moving: t < self.reference.duration,
+            self.model.modes_of(t, q)
         }
     }
 
@@ -135,7 +153,18 @@ impl<C: Controller> ClosedLoop<C> {
     /// step is shorter).
     #[inline]
     pub(super) fn time(&self, k: u64) -> f64 {
-        self.sim.time(k)
+        self.model.sim.time(k)
+    }
+}
+
+impl<C: Controller> Model<C> {
+    /// The sides of the switches at a state: what a stage sees when they are not frozen.
+    #[inline]
+    fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
+        Modes {
+            touching: self.plant.contact.touching(q),
+            moving: t < self.reference.duration,
+        }
     }
 
     #[inline(always)]
@@ -181,13 +210,9 @@ impl<C: Controller> ClosedLoop<C> {
     ) {
         let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &x.0.q));
         let s = self.sense(t, &x.0, draw, &modes);
-        let cmd = self.controller.controller.evaluate_into(
-            &x.1,
-            &s.measurement,
-            &s.truth,
-            &s.setpoint,
-            &mut out.1,
-        );
+        let cmd =
+            self.controller
+                .evaluate_into(&x.1, &s.measurement, &s.truth, &s.setpoint, &mut out.1);
         self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut out.0);
     }
 
@@ -235,57 +260,64 @@ impl<C: Controller> ClosedLoop<C> {
             &(x.v - d.v),
         )
     }
+}
 
+impl<C: Controller> ClosedLoop<C> {
     /// Advance one step (or control period) from time `t`; returns the command applied at
     /// its start, with the sensed instant, so the caller can log and measure it.
     #[inline(always)] // one caller; returns the sample's parts without a copy
     fn advance(&mut self, k: u64, t: f64, draw: &Draw) -> (Command, Sensed) {
-        let x = self.plant_state;
-        let h = self.sim.step_length(k);
-        let locate = self.sim.switches == Switches::Locate && !self.sim.is_sampled();
-        let modes = self.modes_now(locate, t, &x.q);
-        let s = self.sense(t, &x, draw, &modes);
-        let cmd = match self.sim.is_sampled() {
+        let model = &self.model;
+        let h = model.sim.step_length(k);
+        let locate = model.sim.switches == Switches::Locate && !model.sim.is_sampled();
+        let modes = self.modes_now(locate, t, &self.state.now().0.q);
+        let s = model.sense(t, &self.state.now().0, draw, &modes);
+        let cmd = match model.sim.is_sampled() {
             false => {
-                let x = (x, self.controller.state);
-                let (mut k, mut y, mut next) = (x, x, x);
-                let cmd = self.controller.controller.evaluate_into(
+                // In the loop's own memory: the scratch is not initialised again, and the
+                // state is not copied into a tuple first.
+                let (x, k, y, next) = self.state.parts();
+                let cmd = model.controller.evaluate_into(
                     &x.1,
                     &s.measurement,
                     &s.truth,
                     &s.setpoint,
                     &mut k.1,
                 );
-                self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut k.0);
+                model.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut k.0);
                 let frozen = locate.then_some(&modes);
                 let stages = |c: f64, y: &Joined<C>, k: &mut Joined<C>| {
-                    self.joined_rate(t + c, y, draw, frozen, k)
+                    model.joined_rate(t + c, y, draw, frozen, k)
                 };
-                rk4_in_place(&x, h, &mut k, &mut y, &mut next, stages);
+                rk4_in_place(x, h, k, y, next, stages);
                 let mut modes = modes;
                 if locate {
-                    self.meet_switches(t, h, &x, &mut next, draw, &mut modes);
+                    model.meet_switches(t, h, x, next, draw, &mut modes);
                 }
-                (self.plant_state, self.controller.state) = next;
+                self.state.commit();
                 self.modes = modes;
                 cmd
             }
             true => {
                 // The last period may be shorter (t_end not a whole number of them): the
                 // controller's Euler step is as long as the period it holds for.
-                let period = self.controller.period;
-                self.controller.period = h;
-                let cmd = self
-                    .controller
-                    .update_with_truth(&s.measurement, &s.truth, &s.setpoint);
-                self.controller.period = period;
-                let hs = h / f64::from(self.sim.substeps);
+                let now = self.state.now_mut();
+                let cmd = tick(
+                    &model.controller,
+                    &mut now.1,
+                    h,
+                    &s.measurement,
+                    &s.truth,
+                    &s.setpoint,
+                );
+                let x = now.0;
+                let hs = h / f64::from(model.sim.substeps);
                 let (mut y, mut k, mut stage) = (x, x, x);
-                self.plant_rate(t, &x, &s.plant, &cmd.tau, draw, &mut k);
-                for j in 0..self.sim.substeps {
+                model.plant_rate(t, &x, &s.plant, &cmd.tau, draw, &mut k);
+                for j in 0..model.sim.substeps {
                     let t0 = t + f64::from(j) * hs;
                     let held = Held {
-                        closed_loop: self,
+                        model,
                         t: t0,
                         tau: &cmd.tau,
                         draw,
@@ -298,7 +330,7 @@ impl<C: Controller> ClosedLoop<C> {
                     let from = y;
                     rk4_in_place(&from, hs, &mut k, &mut stage, &mut y, held);
                 }
-                self.plant_state = y;
+                now.0 = y;
                 cmd
             }
         };
@@ -307,33 +339,33 @@ impl<C: Controller> ClosedLoop<C> {
 
     /// The command the controller would give now, without stepping (for the last sample).
     fn peek(&self, t: f64, draw: &Draw) -> (Command, Sensed) {
-        let locate = self.sim.switches == Switches::Locate && !self.sim.is_sampled();
-        let modes = self.modes_now(locate, t, &self.plant_state.q);
-        let s = self.sense(t, &self.plant_state, draw, &modes);
-        let (cmd, _) = self.controller.controller.evaluate(
-            &self.controller.state,
-            &s.measurement,
-            &s.truth,
-            &s.setpoint,
-        );
+        let model = &self.model;
+        let locate = model.sim.switches == Switches::Locate && !model.sim.is_sampled();
+        let (x, c) = self.state.now();
+        let modes = self.modes_now(locate, t, &x.q);
+        let s = model.sense(t, x, draw, &modes);
+        let (cmd, _) = model
+            .controller
+            .evaluate(c, &s.measurement, &s.truth, &s.setpoint);
         (cmd, s)
     }
 
     fn check(&self, t: f64) -> Option<Divergence> {
-        let x = &self.plant_state;
+        let (x, state) = self.state.now();
+        let controller = &self.model.controller;
         // The fast path: one branch-free pass; only a failing state is searched.
         let fine = within(&x.q, POSITION_BOUND)
             & within(&x.v, f64::MAX)
             & within(&x.z, f64::MAX)
-            & self.controller.state.all_finite();
-        if fine && weights_overflow(&self.controller).is_none() {
+            & state.all_finite();
+        if fine && weights_overflow(controller, state).is_none() {
             return None;
         }
         let found = first_bad(&x.q, POSITION_BOUND)
             .map(|i| (i, Quantity::Position))
             .or_else(|| first_bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))
             .or_else(|| first_bad(&x.z, f64::MAX).map(|i| (i, Quantity::Bristle)))
-            .or_else(|| controller_fault(&self.controller));
+            .or_else(|| controller_fault(controller, state));
         found.map(|fault| divergence_at(t, fault, &x.q))
     }
 
@@ -343,20 +375,17 @@ impl<C: Controller> ClosedLoop<C> {
     pub fn step(&mut self) -> Step {
         let k = self.taken;
         let t = self.time(k);
-        let x = self.plant_state;
-        let weights_norm = self
-            .controller
-            .controller
-            .weights_norm(&self.controller.state);
-        let draw = self.env.draw();
-        let last = k >= self.sim.steps;
+        let x = self.state.now().0;
+        let weights_norm = self.model.controller.weights_norm(&self.state.now().1);
+        let draw = self.model.env.draw();
+        let last = k >= self.model.sim.steps;
         let (cmd, s) = if last {
             self.peek(t, &draw)
         } else {
             self.advance(k, t, &draw)
         };
         let d = &s.setpoint.desired;
-        let f_true = self.f_true(&x, &s.plant, d);
+        let f_true = self.model.f_true(&x, &s.plant, d);
         let record = Record {
             t,
             q: x.q,
@@ -365,7 +394,7 @@ impl<C: Controller> ClosedLoop<C> {
             v_des: d.v,
             z: x.z,
             force: s.plant.lambda,
-            force_des: self.lambda_d,
+            force_des: self.model.lambda_d,
             command: cmd,
             f_true,
             weights_norm,

@@ -2,7 +2,6 @@
 //! loop and the sampled loop over any plant check the same things.
 
 use super::log::Record;
-use crate::control::sampled::SampledController;
 use crate::control::Controller;
 use crate::error::{Divergence, Quantity, Reason};
 use crate::integrate::State;
@@ -76,9 +75,10 @@ pub(super) fn within(v: &Vector6, bound: f64) -> bool {
 
 /// Finite weights whose norm overflows are a divergence of the controller's state too.
 pub(super) fn weights_overflow<C: Controller>(
-    c: &SampledController<C>,
+    c: &C,
+    state: &C::State,
 ) -> Option<(usize, Quantity)> {
-    let norm = c.controller.weights_norm(&c.state);
+    let norm = c.weights_norm(state);
     (!norm.is_finite()).then_some((0, Quantity::Controller))
 }
 
@@ -91,12 +91,13 @@ pub(super) fn first_bad(v: &Vector6, bound: f64) -> Option<usize> {
 /// The controller's state at fault: a non-finite value (its axis) or an overflowing
 /// weights' norm.
 pub(super) fn controller_fault<C: Controller>(
-    c: &SampledController<C>,
+    c: &C,
+    state: &C::State,
 ) -> Option<(usize, Quantity)> {
-    c.state
+    state
         .first_non_finite()
         .map(|i| (i % crate::AXES, Quantity::Controller))
-        .or_else(|| weights_overflow(c))
+        .or_else(|| weights_overflow(c, state))
 }
 
 /// The divergence at `t` of the fault found, where a finite position beyond the bound is

@@ -86,7 +86,7 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                     .and_then(|x| first_bad(&x.z, f64::MAX))
                     .map(|i| (i, Quantity::Bristle))
             })
-            .or_else(|| controller_fault(&self.controller));
+            .or_else(|| controller_fault(&self.controller.controller, &self.controller.state));
         found.map(|fault| divergence_at(t, fault, &r.q))
     }
 

@@ -109,13 +109,13 @@ impl<C: Controller> Stepper for ClosedLoop<C> {
         self.taken
     }
     fn sim(&self) -> &SimParams {
-        &self.sim
+        &self.model.sim
     }
     fn contact(&self) -> &Contact {
-        &self.plant.contact
+        &self.model.plant.contact
     }
     fn settling_band(&self) -> f64 {
-        self.settling_band
+        self.model.settling_band
     }
 }
 

@@ -3,7 +3,7 @@
 //! With [`Switches::Locate`] the sides are frozen over a step and every crossing inside it
 //! is located by regula falsi on the frozen, smooth dynamics and met exactly.
 
-use super::closed_loop::{ClosedLoop, Joined};
+use super::closed_loop::{Joined, Model};
 use super::disturbance::Draw;
 use crate::control::Controller;
 
@@ -69,7 +69,7 @@ fn locate(
     0.5 * (a + b)
 }
 
-impl<C: Controller> ClosedLoop<C> {
+impl<C: Controller> Model<C> {
     /// Whether the step from `t` of length `h` that ends at `full` on the sides `modes`
     /// crosses a switch: a contact side that differs at its end, or the path's end inside it.
     #[inline]
