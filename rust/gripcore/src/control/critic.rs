@@ -213,11 +213,11 @@ impl<T: Real> Controller<T> for Critic<T> {
         let sq = cp.squash;
         // sigma'(hbar), or sigma'(r) (E11)
         let slope = match cp.slope_of {
-            SlopeOf::Hbar => cp.b.apply(&h).map(|x| sq.slope(x)),
-            SlopeOf::R => err.r.map(|x| sq.slope(x)),
+            SlopeOf::Hbar => sq.slope_each(&cp.b.apply(&h)),
+            SlopeOf::R => sq.slope_each(&err.r),
         };
         // R (3.20)
-        let critic = cp.p.component_mul(&err.r.map(|x| sq.apply(x))) + x.rho;
+        let critic = cp.p.component_mul(&sq.apply_each(&err.r)) + x.rho;
         let critic_term = slope
             .component_mul(&self.inv_mass)
             .component_mul(&cp.p)

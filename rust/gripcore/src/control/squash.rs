@@ -3,7 +3,7 @@
 //! (3.26), (3.28), (3.29), with the switches that choose them (errata E9, E11).
 
 use super::critic::Input;
-use crate::Real;
+use crate::{Real, Vec6};
 
 /// The basis `phi` of the action NN (3.21).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,12 +55,36 @@ impl Squash {
     pub fn slope<T: Real>(self, x: T) -> T {
         match self {
             Squash::Logistic | Squash::Centered => logistic_slope(x),
-            Squash::Tanh => {
-                let t = x.hyperbolic_tangent();
-                T::one() - t * t
-            }
+            Squash::Tanh => tanh_slope(x),
         }
     }
+
+    /// `sigma` of each axis: [`Squash::apply`] with the choice made once, not per axis,
+    /// so each map is a loop of one function.
+    #[inline(always)]
+    pub fn apply_each<T: Real>(self, x: &Vec6<T>) -> Vec6<T> {
+        match self {
+            Squash::Logistic => x.map(logistic),
+            Squash::Centered => x.map(|x| logistic(x) - T::of(0.5)),
+            Squash::Tanh => x.map(Real::hyperbolic_tangent),
+        }
+    }
+
+    /// `sigma'` of each axis: [`Squash::slope`] with the choice made once.
+    #[inline(always)]
+    pub fn slope_each<T: Real>(self, x: &Vec6<T>) -> Vec6<T> {
+        match self {
+            Squash::Logistic | Squash::Centered => x.map(logistic_slope),
+            Squash::Tanh => x.map(tanh_slope),
+        }
+    }
+}
+
+/// `tanh'(x) = 1 - tanh^2(x)`.
+#[inline]
+fn tanh_slope<T: Real>(x: T) -> T {
+    let t = x.hyperbolic_tangent();
+    T::one() - t * t
 }
 
 /// The argument of `sigma'` in (3.26), (3.28), (3.29) (erratum E11).
