@@ -5,7 +5,12 @@ A change here is a change of behaviour: it needs its own commit that says why.
 
 History: the project's own `exp` (rust/gripcore/src/math.rs, replacing the C library's)
 changed four of the six digests; logs moved by at most 1e-15 relative (q not at all at these
-runs' log points; tau 6e-17 N, f_true 9e-16 N, weights' norm 1e-16).
+runs' log points; tau 6e-17 N, f_true 9e-16 N, weights' norm 1e-16). The continuous loop's
+critic weights carried through the RK4 stages as coefficients (control/weight_stages.rs:
+the same RK4, rounded differently) changed the two continuous critic digests; logs moved
+by at most 1.6e-15 relative (f_hat and tau_nn 1.6e-15, weights' norm 1e-15, v 5e-17, tau
+9e-17; q and the metrics not at all). The sampled runs, whose weights step by forward
+Euler, did not change.
 """
 
 from __future__ import annotations
@@ -78,11 +83,11 @@ def _case(name: str) -> gripcore.Config:
 
 
 PINNED = {
-    "case1_critic": "499579f6cb84b87fb4594e8877b59d59",
+    "case1_critic": "f33d1c6f447f72e0a03b46d98e7fb968",
     "case2_pd": "c4d5c7b0c26644f62fd703bff6e68250",
     "case2_exact_ignore": "db1149c3c8cb3f3a27ecf7764bfab819",
     "case2_pid_sampled": "7e9e1a4bdb4113e9d05442263f16fe2b",
-    "case2_critic_everything": "52e81bdb7284ed73b4fd1c5eabe77583",
+    "case2_critic_everything": "51cb83df6f3e8f5eab318da0cb2ee74a",
     "case2_critic_sampled_noise": "6dba5811cc275160b9e16e202ba970cb",
 }
 

@@ -211,26 +211,19 @@ pub fn rk4_in_place<S: State>(
     S::accumulate(out, sixth, k);
 }
 
-/// A state stepped in place by [`rk4_in_place`], with the memory a step needs: the state
-/// now, the next one, and the stage's rate and point. A loop over a state of a kilobyte
-/// or more keeps its scratch here rather than initialising it at every step.
+/// A state stepped in place: the state now and the next one, which a step writes beside
+/// it (a loop over a state of a kilobyte or more keeps both here rather than copying the
+/// state out and back at every step).
 #[derive(Debug, Clone)]
 pub struct InPlace<S> {
     now: S,
     next: S,
-    k: S,
-    y: S,
 }
 
 impl<S: State> InPlace<S> {
     /// Starting from `x`.
     pub fn new(x: S) -> Self {
-        InPlace {
-            now: x,
-            next: x,
-            k: x,
-            y: x,
-        }
+        InPlace { now: x, next: x }
     }
 
     /// The state now.
@@ -245,11 +238,10 @@ impl<S: State> InPlace<S> {
         &mut self.now
     }
 
-    /// What [`rk4_in_place`] takes, borrowed apart: the state now, the rate `k` and the
-    /// stage point `y` (scratch), and the next state (written by the step).
+    /// The state now and the next one (for a step to write), borrowed apart.
     #[inline(always)]
-    pub fn parts(&mut self) -> (&S, &mut S, &mut S, &mut S) {
-        (&self.now, &mut self.k, &mut self.y, &mut self.next)
+    pub fn parts(&mut self) -> (&S, &mut S) {
+        (&self.now, &mut self.next)
     }
 
     /// The next state becomes the state now.
@@ -354,9 +346,10 @@ mod tests {
                 f(c, y, &mut k);
                 k
             });
-            let (x, k, y, next) = work.parts();
-            f(0.0, x, k);
-            rk4_in_place(x, h, k, y, next, f);
+            let (x, next) = work.parts();
+            let (mut k, mut y) = (*x, *x);
+            f(0.0, x, &mut k);
+            rk4_in_place(x, h, &mut k, &mut y, next, f);
             work.commit();
             assert_eq!(work.now().map(f64::to_bits), by_value.map(f64::to_bits));
         }

@@ -35,3 +35,53 @@ fn filtered_error_and_weights_stay_bounded_under_a_sine_disturbance() {
     assert!(w2.is_finite() && w2 <= 1.5 * w1, "|W|: {w1} then {w2}");
     assert!(r2 < 0.05, "|r| = {r2} m/s is not small");
 }
+
+/// The continuous loop carries the critic's weights through a step's stages as
+/// coefficients (`control::weight_stages`); the same law with its 144 weights formed at
+/// every stage (the dense form: the critic behind `InScalar` in `f64`, whose stages are
+/// its state) is the same RK4, rounded differently, so a 12 s run of each agrees to
+/// rounding at every logged sample: positions to 1e-13 m (here they are equal) and the
+/// weights' norm to 1e-12 relative (about 1e-15: not equal, the two forms ran), while
+/// the weights grow to |W| = 2e-3 and 2.5e-2. Both with the defaults and with the
+/// observer's `z`, the tanh basis and the bias input.
+#[test]
+fn weights_as_stage_coefficients_are_the_dense_rk4() {
+    use gripcore::control::critic::{Basis, ZSource};
+    use gripcore::control::scalar::InScalar;
+    let mut other = Config::default();
+    (
+        other.controller.z_source,
+        other.controller.basis,
+        other.controller.bias,
+    ) = (ZSource::Observer, Basis::Tanh, 1.0);
+    for case in [Config::default(), other] {
+        let mut cfg = case;
+        cfg.controller.kind = gripcore::control::ControllerKind::Critic;
+        cfg.sim.t_end = 12.0;
+        cfg.sim.log_every = 10;
+        let p = cfg.validate().unwrap();
+        let (mut a, mut b) = (
+            Log::with_capacity(p.sim().log_len()),
+            Log::with_capacity(p.sim().log_len()),
+        );
+        let critic = p.controller().critic();
+        ClosedLoop::new(&p, critic).run(&mut a, || true);
+        ClosedLoop::new(&p, InScalar::<_, f64>::new(critic)).run(&mut b, || true);
+        assert_eq!(a.len(), b.len());
+        let dq =
+            a.q.iter()
+                .zip(&b.q)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+        let (wa, wb) = (&a.weights_norm, &b.weights_norm);
+        let dw = wa
+            .iter()
+            .zip(wb)
+            .map(|(x, y)| (x - y).abs() / y.max(1e-300))
+            .fold(0.0, f64::max);
+        let w_end = *wa.last().unwrap();
+        assert!(w_end > 1e-3, "the weights moved: |W| = {w_end}");
+        assert!(dq <= 1e-13, "max |dq| = {dq} m");
+        assert!(dw > 0.0 && dw <= 1e-12, "max relative d|W| = {dw}");
+    }
+}

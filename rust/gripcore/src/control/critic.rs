@@ -17,16 +17,22 @@
 //! (3.29), E10), [`SlopeOf`] (`sigma'(hbar)` or `sigma'(r)`, E11) and `bias` (a constant
 //! input with its own weights `w0` beside `phi(h)`: `f_hat = W^T phi + w0 bias`,
 //! `w0' = Gamma bias s - kappa Gamma w0`).
+//!
+//! The law is written once (`Critic::law`) for both forms of the weights: the dense
+//! `W` of the state (its rate from the fused pass of [`super::nn`]) and the coefficients
+//! the continuous loop's RK4 stages carry ([`super::weight_stages`]).
 
 use super::design::Design;
 use super::nn::estimate_and_rate;
 use super::observer::LugreObserver;
+use super::weight_stages::{self, StageInputs};
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
 use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
 
 pub use super::critic_state::CriticState;
 pub use super::squash::{logistic, logistic_slope, Basis, SlopeOf, Squash};
+pub use super::weight_stages::CriticStage;
 
 /// Width of the NN input `h = [v, v_d, e', z_hat]`.
 pub const INPUTS: usize = 24;
@@ -153,41 +159,25 @@ impl<T: Real> Critic<T> {
             Vec6::zeros()
         }
     }
-}
 
-impl<T: Real> Controller<T> for Critic<T> {
-    type State = CriticState<T>;
-
-    fn initial_state(&self) -> CriticState<T> {
-        CriticState {
-            w: Weights::zeros(),
-            w0: Vec6::zeros(),
-            rho: Vec6::zeros(),
-            z_hat: Vec6::zeros(),
-        }
+    /// `Gamma` and the leakage `kappa Gamma` of (3.26).
+    #[inline(always)]
+    fn learning_rates(&self) -> (T, T) {
+        (self.params.gamma, self.params.kappa * self.params.gamma)
     }
 
+    /// The law (3.20)-(3.29) at the state `x`, its rate into `rate`, with the weights in
+    /// either form: `nn(w, phi, s, w_dot)` gives the estimate `W^T phi` (3.21) and writes
+    /// the weights' rate (3.26), the rest is the same.
     #[inline(always)]
-    fn evaluate(
+    fn law<W>(
         &self,
-        x: &CriticState<T>,
+        x: &CriticState<T, W>,
         m: &Measurement<T>,
         truth: &Truth<T>,
         sp: &Setpoint<T>,
-    ) -> (Command<T>, CriticState<T>) {
-        let mut rate = *x;
-        let cmd = self.evaluate_into(x, m, truth, sp, &mut rate);
-        (cmd, rate)
-    }
-
-    #[inline(always)]
-    fn evaluate_into(
-        &self,
-        x: &CriticState<T>,
-        m: &Measurement<T>,
-        truth: &Truth<T>,
-        sp: &Setpoint<T>,
-        rate: &mut CriticState<T>,
+        rate: &mut CriticState<T, W>,
+        nn: impl FnOnce(&W, &Input<T>, &Vec6<T>, &mut W) -> Vec6<T>,
     ) -> Command<T> {
         let cp = &self.params;
         let err = self.gains.errors(m, sp);
@@ -225,9 +215,8 @@ impl<T: Real> Controller<T> for Critic<T> {
         let s = critic_term + err.r;
         let robust = self.robust(&s); // (3.28)
         let force = self.force.torque(&m.lambda, &sp.lambda_d);
-        // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, one pass.
-        let (gamma, leak) = (cp.gamma, cp.kappa * cp.gamma);
-        let mut f_hat = estimate_and_rate(&x.w, phi, &s, gamma, leak, &mut rate.w);
+        let (gamma, leak) = self.learning_rates();
+        let mut f_hat = nn(&x.w, phi, &s, &mut rate.w); // (3.21), (3.26)
         if cp.bias != T::zero() {
             f_hat += x.w0 * cp.bias;
         }
@@ -253,6 +242,94 @@ impl<T: Real> Controller<T> for Critic<T> {
             _ => Vec6::zeros(),
         };
         cmd
+    }
+}
+
+impl<T: Real> Controller<T> for Critic<T> {
+    type State = CriticState<T>;
+
+    fn initial_state(&self) -> CriticState<T> {
+        CriticState {
+            w: Weights::zeros(),
+            w0: Vec6::zeros(),
+            rho: Vec6::zeros(),
+            z_hat: Vec6::zeros(),
+        }
+    }
+
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        x: &CriticState<T>,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        sp: &Setpoint<T>,
+    ) -> (Command<T>, CriticState<T>) {
+        let mut rate = *x;
+        let cmd = self.evaluate_into(x, m, truth, sp, &mut rate);
+        (cmd, rate)
+    }
+
+    #[inline(always)]
+    fn evaluate_into(
+        &self,
+        x: &CriticState<T>,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        sp: &Setpoint<T>,
+        rate: &mut CriticState<T>,
+    ) -> Command<T> {
+        let (gamma, leak) = self.learning_rates();
+        // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, one pass.
+        self.law(x, m, truth, sp, rate, |w, phi, s, w_dot| {
+            estimate_and_rate(w, phi, s, gamma, leak, w_dot)
+        })
+    }
+
+    type Stage = CriticStage<T>;
+    type Memo = StageInputs<T>;
+
+    #[inline(always)]
+    fn stage_start(&self, x: &CriticState<T>) -> (CriticStage<T>, StageInputs<T>) {
+        let point = CriticStage {
+            w: weight_stages::start(),
+            w0: x.w0,
+            rho: x.rho,
+            z_hat: x.z_hat,
+        };
+        (point, StageInputs::new())
+    }
+
+    #[inline(always)]
+    fn evaluate_stage(
+        &self,
+        start: &CriticState<T>,
+        memo: &mut StageInputs<T>,
+        y: &CriticStage<T>,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        sp: &Setpoint<T>,
+        rate: &mut CriticStage<T>,
+    ) -> Command<T> {
+        let (gamma, leak) = self.learning_rates();
+        // (3.21) at the stage's weights and (3.26) as their coefficients' rate.
+        self.law(y, m, truth, sp, rate, |c, phi, s, c_dot| {
+            let f_hat = memo.estimate(&start.w, c, phi, gamma);
+            memo.record(phi, s, c, leak, c_dot);
+            f_hat
+        })
+    }
+
+    #[inline(always)]
+    fn stage_end(
+        &self,
+        start: &CriticState<T>,
+        memo: &StageInputs<T>,
+        end: &CriticStage<T>,
+        next: &mut CriticState<T>,
+    ) {
+        memo.finish(&start.w, &end.w, self.params.gamma, &mut next.w);
+        (next.w0, next.rho, next.z_hat) = (end.w0, end.rho, end.z_hat);
     }
 
     fn weights_norm(&self, x: &CriticState<T>) -> f64 {

@@ -1,6 +1,8 @@
 //! The adaptive critic's state `(W, w0, rho, z_hat)`: the weights of (3.26), the
 //! auxiliary critic signal of (3.29) and the observer's estimate, with the integrator's
-//! operations on it, field by field.
+//! operations on it, field by field. The weights are a type parameter: the dense 24 x 6
+//! matrix as the state is kept, or their coefficients at the stages of a continuous RK4
+//! step ([`super::weight_stages`]).
 
 use super::critic::{Weights, INPUTS};
 use crate::integrate::State;
@@ -9,9 +11,9 @@ use crate::{Real, Vec6};
 /// The critic controller's state: weights `W` and `w0`, auxiliary critic signal `rho`,
 /// and the observer's `z_hat`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CriticState<T: Real = f64> {
-    /// Action NN weights `W`.
-    pub w: Weights<T>,
+pub struct CriticState<T: Real = f64, W = Weights<T>> {
+    /// Action NN weights `W` (or their stage coefficients).
+    pub w: W,
     /// Weights of the bias input (stay 0 when `bias = 0`).
     pub w0: Vec6<T>,
     /// Auxiliary critic signal `rho` (3.29).
@@ -20,7 +22,7 @@ pub struct CriticState<T: Real = f64> {
     pub z_hat: Vec6<T>,
 }
 
-impl<T: Real> State for CriticState<T> {
+impl<T: Real, W: State> State for CriticState<T, W> {
     #[inline]
     fn axpy(&self, a: f64, d: &Self) -> Self {
         CriticState {
@@ -48,7 +50,7 @@ impl<T: Real> State for CriticState<T> {
     }
     #[inline]
     fn accumulate(acc: &mut Self, b: f64, k: &Self) {
-        Weights::accumulate(&mut acc.w, b, &k.w);
+        W::accumulate(&mut acc.w, b, &k.w);
         Vec6::accumulate(&mut acc.w0, b, &k.w0);
         Vec6::accumulate(&mut acc.rho, b, &k.rho);
         Vec6::accumulate(&mut acc.z_hat, b, &k.z_hat);
@@ -59,11 +61,7 @@ impl<T: Real> State for CriticState<T> {
     }
     fn first_non_finite(&self) -> Option<usize> {
         // Report the axis: the column of W, or the index of rho / z_hat.
-        let w_axis = self
-            .w
-            .iter()
-            .position(|x| !x.is_finite())
-            .map(|i| i / INPUTS);
+        let w_axis = self.w.first_non_finite().map(|i| i / INPUTS);
         w_axis
             .or(self.w0.first_non_finite())
             .or(self.rho.first_non_finite())

@@ -30,6 +30,7 @@ impl<T: Real> Exact<T> {
 
 impl<T: Real> Controller<T> for Exact<T> {
     type State = ();
+    crate::dense_stages!((), T);
 
     fn initial_state(&self) {}
 

@@ -1,7 +1,9 @@
 //! Controllers. Each is a continuous-time system with its own state: from a measurement
 //! and a setpoint it gives its torque (with the breakdown into its loops) and its state's
 //! derivative. The closed loop decides how that derivative is integrated: with the plant
-//! by RK4 (continuous mode) or by forward Euler at the control rate (sampled mode).
+//! by RK4 (continuous mode) or by forward Euler at the control rate (sampled mode). In
+//! RK4's stages a law's state takes its [`Controller::Stage`] form: the state itself, or
+//! for the critic its weights as coefficients ([`weight_stages`]).
 //!
 //! Every controller is generic over its scalar `T` ([`Real`]: `f64` by default, or `f32`),
 //! built from validated `f64` parameters by `new` and converted by `cast`.
@@ -22,6 +24,7 @@ pub mod sampled;
 pub mod scalar;
 pub mod signals;
 pub mod squash;
+pub mod weight_stages;
 
 use crate::integrate::State;
 use crate::{Real, Vec6};
@@ -69,6 +72,73 @@ pub trait Controller<T: Real = f64> {
     fn weights_norm(&self, _x: &Self::State) -> f64 {
         0.0
     }
+
+    /// The state's form at the stages of one RK4 step of the continuous loop: the state
+    /// itself for most laws ([`crate::dense_stages!`]); the critic carries its weights as
+    /// coefficients ([`weight_stages`]).
+    type Stage: State;
+    /// What a step's stages record for its end (`()` for most laws).
+    type Memo;
+
+    /// The stage point of a step from `x`, and an empty record.
+    fn stage_start(&self, x: &Self::State) -> (Self::Stage, Self::Memo);
+
+    /// [`evaluate_into`](Controller::evaluate_into) at the stage point `y` of the step
+    /// from `start`, recording what the step's end needs in `memo`: the same law.
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate_stage(
+        &self,
+        start: &Self::State,
+        memo: &mut Self::Memo,
+        y: &Self::Stage,
+        m: &Measurement<T>,
+        truth: &Truth<T>,
+        s: &Setpoint<T>,
+        rate: &mut Self::Stage,
+    ) -> Command<T>;
+
+    /// The state at the end of the step from `start` whose stage point there is `end`.
+    fn stage_end(
+        &self,
+        start: &Self::State,
+        memo: &Self::Memo,
+        end: &Self::Stage,
+        next: &mut Self::State,
+    );
+}
+
+/// The stages of a law whose state RK4 carries as it is (see [`Controller::Stage`]):
+/// `dense_stages!(State type, scalar)` inside its `impl Controller`.
+#[macro_export]
+macro_rules! dense_stages {
+    ($state:ty, $t:ty) => {
+        type Stage = $state;
+        type Memo = ();
+
+        #[inline(always)]
+        fn stage_start(&self, x: &$state) -> ($state, ()) {
+            (*x, ())
+        }
+
+        #[inline(always)]
+        fn evaluate_stage(
+            &self,
+            _: &$state,
+            _: &mut (),
+            y: &$state,
+            m: &$crate::control::Measurement<$t>,
+            truth: &$crate::control::Truth<$t>,
+            s: &$crate::control::Setpoint<$t>,
+            rate: &mut $state,
+        ) -> $crate::control::Command<$t> {
+            self.evaluate_into(y, m, truth, s, rate)
+        }
+
+        #[inline(always)]
+        fn stage_end(&self, _: &$state, _: &(), end: &$state, next: &mut $state) {
+            *next = *end;
+        }
+    };
 }
 
 /// Vectors of one scalar in another (for `cast`).

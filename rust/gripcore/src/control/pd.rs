@@ -24,6 +24,7 @@ impl<T: Real> Pd<T> {
 
 impl<T: Real> Controller<T> for Pd<T> {
     type State = ();
+    crate::dense_stages!((), T);
 
     fn initial_state(&self) {}
 

@@ -32,6 +32,7 @@ impl<T: Real> Pid<T> {
 
 impl<T: Real> Controller<T> for Pid<T> {
     type State = (Vec6<T>, Vec6<T>);
+    crate::dense_stages!((Vec6<T>, Vec6<T>), T);
 
     fn initial_state(&self) -> Self::State {
         (Vec6::zeros(), Vec6::zeros())

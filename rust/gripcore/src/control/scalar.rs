@@ -26,6 +26,7 @@ impl<C: Controller<T>, T: Real> InScalar<C, T> {
 
 impl<C: Controller<T>, T: Real> Controller<f64> for InScalar<C, T> {
     type State = C::State;
+    crate::dense_stages!(C::State, f64);
 
     fn initial_state(&self) -> C::State {
         self.inner.initial_state()

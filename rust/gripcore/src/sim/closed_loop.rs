@@ -5,7 +5,7 @@
 //!   the contacts and of the path's end are frozen over a step and every crossing inside
 //!   it is located and met, so RK4 keeps fourth order across them.
 //! - `sampled`: every `1 / control_rate` s the controller reads the sensors and updates
-//!   its state by forward Euler ([`SampledController::update`]); the torque is held (zero-
+//!   its state by forward Euler ([`crate::control::sampled::SampledController::update`]); the torque is held (zero-
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
 use super::disturbance::{Draw, Environment};
@@ -33,6 +33,9 @@ struct Sensed {
 
 /// The joined state of plant and controller (continuous mode).
 pub(super) type Joined<C> = (PlantState, <C as Controller>::State);
+
+/// The joined state at the stages of one RK4 step: the controller's in its stage form.
+type Point<C> = (PlantState, <C as Controller>::Stage);
 
 /// The plant's stages under a held torque (sampled mode), from `t`.
 #[derive(Clone, Copy)]
@@ -197,23 +200,69 @@ impl<C: Controller> Model<C> {
         }
     }
 
-    /// Joined right-hand side (continuous mode), on the frozen sides if given, written
-    /// into `out`.
+    /// Joined right-hand side at a stage point of the step from `start` (continuous
+    /// mode), on the frozen sides if given, written into `out`.
     #[inline(always)]
-    fn joined_rate(
+    #[allow(clippy::too_many_arguments)]
+    fn stage_rate(
         &self,
         t: f64,
-        x: &Joined<C>,
+        start: &C::State,
+        memo: &mut C::Memo,
+        y: &Point<C>,
         draw: &Draw,
         frozen: Option<&Modes>,
-        out: &mut Joined<C>,
+        out: &mut Point<C>,
     ) {
-        let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &x.0.q));
-        let s = self.sense(t, &x.0, draw, &modes);
-        let cmd =
-            self.controller
-                .evaluate_into(&x.1, &s.measurement, &s.truth, &s.setpoint, &mut out.1);
-        self.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut out.0);
+        let modes = frozen.copied().unwrap_or_else(|| self.modes_of(t, &y.0.q));
+        let s = self.sense(t, &y.0, draw, &modes);
+        let cmd = self.controller.evaluate_stage(
+            start,
+            memo,
+            &y.1,
+            &s.measurement,
+            &s.truth,
+            &s.setpoint,
+            &mut out.1,
+        );
+        self.plant_rate(t, &y.0, &s.plant, &cmd.tau, draw, &mut out.0);
+    }
+
+    /// One RK4 step of the joined state from `x` at `t`, sensed there as `first`, on the
+    /// frozen sides if given, into `next`; returns the command at its start.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn joined_step(
+        &self,
+        t: f64,
+        h: f64,
+        x: &Joined<C>,
+        first: &Sensed,
+        draw: &Draw,
+        frozen: Option<&Modes>,
+        next: &mut Joined<C>,
+    ) -> Command {
+        let controller = &self.controller;
+        let (point, mut memo) = controller.stage_start(&x.1);
+        let from: Point<C> = (x.0, point);
+        let (mut k, mut y, mut end) = (from, from, from);
+        let cmd = controller.evaluate_stage(
+            &x.1,
+            &mut memo,
+            &from.1,
+            &first.measurement,
+            &first.truth,
+            &first.setpoint,
+            &mut k.1,
+        );
+        self.plant_rate(t, &x.0, &first.plant, &cmd.tau, draw, &mut k.0);
+        let stages = |c: f64, y: &Point<C>, k: &mut Point<C>| {
+            self.stage_rate(t + c, &x.1, &mut memo, y, draw, frozen, k)
+        };
+        rk4_in_place(&from, h, &mut k, &mut y, &mut end, stages);
+        next.0 = end.0;
+        controller.stage_end(&x.1, &memo, &end.1, &mut next.1);
+        cmd
     }
 
     /// One RK4 step of the joined state on frozen sides.
@@ -226,13 +275,10 @@ impl<C: Controller> Model<C> {
         draw: &Draw,
         modes: &Modes,
     ) -> Joined<C> {
-        let (mut k, mut y, mut out) = (*x, *x, *x);
-        self.joined_rate(t, x, draw, Some(modes), &mut k);
-        let stages = |c: f64, y: &Joined<C>, k: &mut Joined<C>| {
-            self.joined_rate(t + c, y, draw, Some(modes), k)
-        };
-        rk4_in_place(x, h, &mut k, &mut y, &mut out, stages);
-        out
+        let first = self.sense(t, &x.0, draw, modes);
+        let mut next = *x;
+        self.joined_step(t, h, x, &first, draw, Some(modes), &mut next);
+        next
     }
 
     /// The plant's rate (3.6) under `tau` and the disturbance at `t`, into `out`.
@@ -274,22 +320,10 @@ impl<C: Controller> ClosedLoop<C> {
         let s = model.sense(t, &self.state.now().0, draw, &modes);
         let cmd = match model.sim.is_sampled() {
             false => {
-                // In the loop's own memory: the scratch is not initialised again, and the
-                // state is not copied into a tuple first.
-                let (x, k, y, next) = self.state.parts();
-                let cmd = model.controller.evaluate_into(
-                    &x.1,
-                    &s.measurement,
-                    &s.truth,
-                    &s.setpoint,
-                    &mut k.1,
-                );
-                model.plant_rate(t, &x.0, &s.plant, &cmd.tau, draw, &mut k.0);
+                // The next state is written beside this one, in the loop's own memory.
+                let (x, next) = self.state.parts();
                 let frozen = locate.then_some(&modes);
-                let stages = |c: f64, y: &Joined<C>, k: &mut Joined<C>| {
-                    model.joined_rate(t + c, y, draw, frozen, k)
-                };
-                rk4_in_place(x, h, k, y, next, stages);
+                let cmd = model.joined_step(t, h, x, &s, draw, frozen, next);
                 let mut modes = modes;
                 if locate {
                     model.meet_switches(t, h, x, next, draw, &mut modes);
