@@ -9,9 +9,7 @@
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
 use super::disturbance::{Draw, Environment};
-use super::divergence::{
-    controller_fault, divergence_at, first_bad, sample_divergence, weights_overflow, within,
-};
+use super::divergence::{controller_fault, divergence_at, first_bad, sample_divergence, within};
 use super::log::Record;
 use super::params::{Params, SimParams};
 use super::reference::Reference;
@@ -75,6 +73,9 @@ pub(super) struct Model<C: Controller> {
 pub struct ClosedLoop<C: Controller> {
     pub(super) model: Model<C>,
     state: InPlace<Joined<C>>,
+    /// The weights' norm of the state now, for its sample (computed once a step, by the
+    /// check after it).
+    weights_norm: f64,
     /// The sides of the switches, frozen over a step (continuous mode, `Locate`).
     pub modes: Modes,
     /// Steps (or control periods) taken.
@@ -103,6 +104,7 @@ impl<C: Controller> ClosedLoop<C> {
             PlantState::at_rest(reference.start),
             controller.initial_state(),
         );
+        let weights_norm = controller.weights_norm(&start.1);
         ClosedLoop {
             model: Model {
                 plant: *p.plant(),
@@ -115,6 +117,7 @@ impl<C: Controller> ClosedLoop<C> {
                 controller,
             },
             state: InPlace::new(start),
+            weights_norm,
             modes: Modes {
                 touching: p.plant().contact.touching(&reference.start),
                 moving: reference.duration > 0.0,
@@ -384,15 +387,18 @@ impl<C: Controller> ClosedLoop<C> {
         (cmd, s)
     }
 
-    fn check(&self, t: f64) -> Option<Divergence> {
+    /// Whether the state now is out of bounds or not finite; also takes its weights' norm
+    /// for the next sample.
+    fn check(&mut self, t: f64) -> Option<Divergence> {
         let (x, state) = self.state.now();
         let controller = &self.model.controller;
+        self.weights_norm = controller.weights_norm(state);
         // The fast path: one branch-free pass; only a failing state is searched.
         let fine = within(&x.q, POSITION_BOUND)
             & within(&x.v, f64::MAX)
             & within(&x.z, f64::MAX)
             & state.all_finite();
-        if fine && weights_overflow(controller, state).is_none() {
+        if fine && self.weights_norm.is_finite() {
             return None;
         }
         let found = first_bad(&x.q, POSITION_BOUND)
@@ -410,7 +416,7 @@ impl<C: Controller> ClosedLoop<C> {
         let k = self.taken;
         let t = self.time(k);
         let x = self.state.now().0;
-        let weights_norm = self.model.controller.weights_norm(&self.state.now().1);
+        let weights_norm = self.weights_norm;
         let draw = self.model.env.draw();
         let last = k >= self.model.sim.steps;
         let (cmd, s) = if last {
