@@ -27,6 +27,7 @@ use super::nn::estimate_and_rate;
 use super::observer::LugreObserver;
 use super::weight_stages::{self, StageInputs};
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
+use crate::integrate::State;
 use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
 
@@ -338,6 +339,18 @@ impl<T: Real> Controller<T> for Critic<T> {
             (w + w0).sqrt().to_f64()
         } else {
             x.w.norm().to_f64()
+        }
+    }
+
+    /// The norm is finite exactly when every weight is and their squares do not overflow,
+    /// so besides it only `w0`, `rho` and `z_hat` are tested: the check after each step
+    /// reads the 144 weights once.
+    #[inline]
+    fn finite_weights_norm(&self, x: &CriticState<T>) -> f64 {
+        if x.w0.all_finite() & x.rho.all_finite() & x.z_hat.all_finite() {
+            self.weights_norm(x)
+        } else {
+            f64::NAN
         }
     }
 }

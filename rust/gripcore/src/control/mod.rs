@@ -73,6 +73,18 @@ pub trait Controller<T: Real = f64> {
         0.0
     }
 
+    /// [`weights_norm`](Controller::weights_norm) of a state whose every value is finite,
+    /// else NaN: the divergence check's fast path, one pass where it can be (a law whose
+    /// norm covers its weights need not test them again).
+    #[inline]
+    fn finite_weights_norm(&self, x: &Self::State) -> f64 {
+        if x.all_finite() {
+            self.weights_norm(x)
+        } else {
+            f64::NAN
+        }
+    }
+
     /// The state's form at the stages of one RK4 step of the continuous loop: the state
     /// itself for most laws ([`crate::dense_stages!`]); the critic carries its weights as
     /// coefficients ([`weight_stages`]).

@@ -47,4 +47,8 @@ impl<C: Controller<T>, T: Real> Controller<f64> for InScalar<C, T> {
     fn weights_norm(&self, x: &C::State) -> f64 {
         self.inner.weights_norm(x)
     }
+
+    fn finite_weights_norm(&self, x: &C::State) -> f64 {
+        self.inner.finite_weights_norm(x)
+    }
 }

@@ -17,7 +17,7 @@ use super::switches::{Modes, Switches};
 use crate::control::sampled::tick;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, POSITION_BOUND};
-use crate::integrate::{rk4_in_place, InPlace, Rate, State};
+use crate::integrate::{rk4_in_place, InPlace, Rate};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
@@ -392,13 +392,14 @@ impl<C: Controller> ClosedLoop<C> {
     fn check(&mut self, t: f64) -> Option<Divergence> {
         let (x, state) = self.state.now();
         let controller = &self.model.controller;
-        self.weights_norm = controller.weights_norm(state);
+        // NaN unless the controller's state is finite throughout.
+        self.weights_norm = controller.finite_weights_norm(state);
         // The fast path: one branch-free pass; only a failing state is searched.
         let fine = within(&x.q, POSITION_BOUND)
             & within(&x.v, f64::MAX)
             & within(&x.z, f64::MAX)
-            & state.all_finite();
-        if fine && self.weights_norm.is_finite() {
+            & self.weights_norm.is_finite();
+        if fine {
             return None;
         }
         let found = first_bad(&x.q, POSITION_BOUND)
