@@ -58,15 +58,17 @@ pub fn drive<L: Stepper, S: Sink>(
     let (mut interrupted, mut divergence) = (false, None);
     loop {
         let k = stepper.taken();
-        let (sample, more) = match stepper.step() {
+        // The sample is read where the step left it (no copy of the record).
+        let step = stepper.step();
+        let (sample, more) = match &step {
             Step::Advanced(r) => (Some(r), true),
             Step::Finished(r) => (Some(r), false),
             Step::Diverged(r, d) => {
-                divergence = Some(d);
-                (r, false)
+                divergence = Some(*d);
+                (r.as_ref(), false)
             }
         };
-        if let Some(r) = &sample {
+        if let Some(r) = sample {
             let e = r.q - r.q_des;
             acc.observe(&Observation {
                 t: r.t,
