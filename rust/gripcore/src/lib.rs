@@ -104,6 +104,7 @@
 
 pub mod config;
 pub mod control;
+pub mod dot;
 pub mod error;
 pub mod integrate;
 pub mod math;
@@ -126,6 +127,8 @@ pub trait Real: nalgebra::RealField + Copy {
     fn exponential(self) -> Self;
     /// `tanh`, `libm`'s: the same bits with and without `std`.
     fn hyperbolic_tangent(self) -> Self;
+    /// `a . b` in nalgebra's order ([`dot`]), in the form that vectorises for this scalar.
+    fn dot(a: &[Self], b: &[Self]) -> Self;
 }
 
 impl Real for f64 {
@@ -145,6 +148,10 @@ impl Real for f64 {
     fn hyperbolic_tangent(self) -> Self {
         libm::tanh(self)
     }
+    #[inline(always)]
+    fn dot(a: &[f64], b: &[f64]) -> f64 {
+        dot::dot_f64(a, b)
+    }
 }
 
 impl Real for f32 {
@@ -163,6 +170,10 @@ impl Real for f32 {
     #[inline]
     fn hyperbolic_tangent(self) -> Self {
         libm::tanhf(self)
+    }
+    #[inline(always)]
+    fn dot(a: &[f32], b: &[f32]) -> f32 {
+        dot::dot_scalar(a, b)
     }
 }
 

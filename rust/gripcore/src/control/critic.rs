@@ -27,6 +27,7 @@ use super::nn::estimate_and_rate;
 use super::observer::LugreObserver;
 use super::weight_stages::{self, StageInputs};
 use super::{recast, Command, Controller, ForceLoop, Measurement, PositionGains, Setpoint, Truth};
+use crate::dot;
 use crate::integrate::State;
 use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
@@ -334,11 +335,13 @@ impl<T: Real> Controller<T> for Critic<T> {
     }
 
     fn weights_norm(&self, x: &CriticState<T>) -> f64 {
+        // The bits of nalgebra's `norm_squared` and `norm`, in dot products that vectorise.
+        let w = dot::norm_squared(x.w.as_slice(), INPUTS);
         if self.params.bias != T::zero() {
-            let (w, w0) = (x.w.norm_squared(), x.w0.norm_squared());
+            let w0 = dot::norm_squared(x.w0.as_slice(), crate::AXES);
             (w + w0).sqrt().to_f64()
         } else {
-            x.w.norm().to_f64()
+            w.sqrt().to_f64()
         }
     }
 

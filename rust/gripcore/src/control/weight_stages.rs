@@ -24,6 +24,7 @@
 
 use super::critic::{Input, Weights, INPUTS};
 use super::critic_state::CriticState;
+use crate::dot::dot;
 use crate::{Real, Vec6};
 use nalgebra::SVector;
 
@@ -66,10 +67,14 @@ impl<T: Real> StageInputs<T> {
         gamma: T,
     ) -> Vec6<T> {
         let (c0, c) = (c.x, c.as_slice().iter().skip(1));
-        let mut f_hat = w.tr_mul(phi) * c0;
+        // W^T phi column by column (the bits of `w.tr_mul(phi)`), times c_0.
+        let mut f_hat = Vec6::zeros();
+        for (f, w_a) in f_hat.iter_mut().zip(w.as_slice().chunks_exact(INPUTS)) {
+            *f = dot(w_a, phi.as_slice()) * c0;
+        }
         let recorded = self.phi.iter().zip(&self.s).zip(c).take(self.taken);
         for ((phi_j, s_j), &c_j) in recorded {
-            f_hat += s_j * (c_j * gamma * phi_j.dot(phi));
+            f_hat += s_j * (c_j * gamma * dot(phi_j.as_slice(), phi.as_slice()));
         }
         f_hat
     }
