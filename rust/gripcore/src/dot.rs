@@ -29,7 +29,10 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
 #[inline(always)]
 pub fn dot_scalar<T: Real>(a: &[T], b: &[T]) -> T {
     let n = a.len().min(b.len());
-    let (a, b) = (a.get(..n).unwrap_or_default(), b.get(..n).unwrap_or_default());
+    let (a, b) = (
+        a.get(..n).unwrap_or_default(),
+        b.get(..n).unwrap_or_default(),
+    );
     let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
     let tail = a8.remainder().iter().zip(b8.remainder());
     let mut acc = [T::zero(); 8];
@@ -48,7 +51,10 @@ pub fn dot_scalar<T: Real>(a: &[T], b: &[T]) -> T {
 pub fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
     use wide::f64x2;
     let n = a.len().min(b.len());
-    let (a, b) = (a.get(..n).unwrap_or_default(), b.get(..n).unwrap_or_default());
+    let (a, b) = (
+        a.get(..n).unwrap_or_default(),
+        b.get(..n).unwrap_or_default(),
+    );
     let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
     let tail = a8.remainder().iter().zip(b8.remainder());
     let two = |p: &[f64]| f64x2::from(<[f64; 2]>::try_from(p).unwrap_or_default());

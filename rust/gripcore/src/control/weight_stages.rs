@@ -108,8 +108,9 @@ impl<T: Real> StageInputs<T> {
     /// in one pass. Stages not recorded add exact zeros (their `c_j`, `phi_j`, `s_j` are 0).
     #[inline(always)]
     pub fn finish(&self, w: &Weights<T>, c: &Coefficients<T>, gamma: T, out: &mut Weights<T>) {
-        // u_j = c_j gamma s_j; then column by column, W+ = c_0 W + u_0j phi_0 + ... in
-        // that order, a pass per term (each a loop that vectorises).
+        // u_j = c_j gamma s_j; then column by column, each weight formed once as
+        // c_0 w + u_0j phi_0 + u_1j phi_1 + ..., in that order (a loop over the rows that
+        // vectorises, reading each input once and writing each weight once).
         let mut u = [Vec6::zeros(); STAGES];
         for (u_j, (s_j, &c_j)) in u
             .iter_mut()
@@ -117,16 +118,13 @@ impl<T: Real> StageInputs<T> {
         {
             *u_j = s_j * (c_j * gamma);
         }
+        let [p0, p1, p2, p3] = self.phi.each_ref().map(|p| p.as_slice());
         let columns = out.as_mut_slice().chunks_exact_mut(INPUTS);
         for (a, (o, w_a)) in columns.zip(w.as_slice().chunks_exact(INPUTS)).enumerate() {
-            for (o, &w_ra) in o.iter_mut().zip(w_a) {
-                *o = c.x * w_ra;
-            }
-            for (u_j, phi_j) in u.iter().zip(&self.phi) {
-                let u_ja = u_j.get(a).copied().unwrap_or_else(T::zero);
-                for (o, &p) in o.iter_mut().zip(phi_j.as_slice()) {
-                    *o += u_ja * p;
-                }
+            let [u0, u1, u2, u3] = u.map(|u_j| u_j.get(a).copied().unwrap_or_else(T::zero));
+            let inputs = p0.iter().zip(p1).zip(p2.iter().zip(p3));
+            for ((o, &w_ra), ((&f0, &f1), (&f2, &f3))) in o.iter_mut().zip(w_a).zip(inputs) {
+                *o = c.x * w_ra + u0 * f0 + u1 * f1 + u2 * f2 + u3 * f3;
             }
         }
     }
