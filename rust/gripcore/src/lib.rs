@@ -22,7 +22,8 @@
 //!   fixed-rate wrapper firmware calls.
 //! - [`sim`]: reference, disturbance and noise, the closed loop with its public
 //!   [`sim::ClosedLoop::step`], switch location, [`sim::run()`], metrics, log, warnings.
-//! - [`error`] and [`integrate`] (RK4) at the root.
+//! - [`error`], [`integrate`] (RK4), [`dot`] (dot products in nalgebra's order that
+//!   vectorise) and [`math`] (the project's own `exp`) at the root.
 //!
 //! Dependencies point down the list only: no block reaches back into the configuration.
 //!
