@@ -46,7 +46,8 @@ pub fn dot_scalar<T: Real>(a: &[T], b: &[T]) -> T {
 }
 
 /// [`dot`] of `f64` with the eight partial sums as four SIMD pairs of neighbours
-/// (`wide::f64x2`, the version nalgebra's `simba` already depends on: two-wide loads, products and sums, IEEE in each lane).
+/// (`wide::f64x2`, of the version nalgebra's `simba` already depends on): two-wide loads,
+/// products and sums, IEEE in each lane.
 #[inline(always)]
 pub fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
     use wide::f64x2;
