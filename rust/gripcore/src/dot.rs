@@ -28,15 +28,9 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
 /// [`dot`] in scalars (any [`Real`]).
 #[inline(always)]
 pub fn dot_scalar<T: Real>(a: &[T], b: &[T]) -> T {
-    let n = a.len().min(b.len());
-    let (a, b) = (
-        a.get(..n).unwrap_or_default(),
-        b.get(..n).unwrap_or_default(),
-    );
-    let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail = a8.remainder().iter().zip(b8.remainder());
+    let (eights, tail) = split(a, b);
     let mut acc = [T::zero(); 8];
-    for (a8, b8) in a8.zip(b8) {
+    for (a8, b8) in eights {
         for (s, (&x, &y)) in acc.iter_mut().zip(a8.iter().zip(b8)) {
             *s += x * y;
         }
@@ -51,17 +45,11 @@ pub fn dot_scalar<T: Real>(a: &[T], b: &[T]) -> T {
 #[inline(always)]
 pub fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
     use wide::f64x2;
-    let n = a.len().min(b.len());
-    let (a, b) = (
-        a.get(..n).unwrap_or_default(),
-        b.get(..n).unwrap_or_default(),
-    );
-    let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail = a8.remainder().iter().zip(b8.remainder());
+    let (eights, tail) = split(a, b);
     let two = |p: &[f64]| f64x2::from(<[f64; 2]>::try_from(p).unwrap_or_default());
     // acc[m] holds nalgebra's partial sums 2m and 2m + 1.
     let mut acc = [f64x2::ZERO; 4];
-    for (a8, b8) in a8.zip(b8) {
+    for (a8, b8) in eights {
         let pairs = a8.chunks_exact(2).zip(b8.chunks_exact(2));
         for (s, (a2, b2)) in acc.iter_mut().zip(pairs) {
             *s += two(a2) * two(b2);
@@ -70,6 +58,24 @@ pub fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
     let [p0, p1, p2, p3] = acc.map(f64x2::to_array);
     let ([a0, a1], [a2, a3], [a4, a5], [a6, a7]) = (p0, p1, p2, p3);
     join(0.0, [a0, a1, a2, a3, a4, a5, a6, a7], tail)
+}
+
+/// `a` and `b` over their common length: their chunks of eight, side by side, and the
+/// pairs of the tail.
+type Eights<'a, T> =
+    core::iter::Zip<core::slice::ChunksExact<'a, T>, core::slice::ChunksExact<'a, T>>;
+type Tail<'a, T> = core::iter::Zip<core::slice::Iter<'a, T>, core::slice::Iter<'a, T>>;
+
+#[inline(always)]
+fn split<'a, T>(a: &'a [T], b: &'a [T]) -> (Eights<'a, T>, Tail<'a, T>) {
+    let n = a.len().min(b.len());
+    let (a, b) = (
+        a.get(..n).unwrap_or_default(),
+        b.get(..n).unwrap_or_default(),
+    );
+    let (a8, b8) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail = a8.remainder().iter().zip(b8.remainder());
+    (a8.zip(b8), tail)
 }
 
 /// nalgebra's end of a dot: `res += a0 + a4; ...; res += a3 + a7`, then the tail.
