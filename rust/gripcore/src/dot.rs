@@ -60,12 +60,13 @@ pub fn dot_f64(a: &[f64], b: &[f64]) -> f64 {
     join(0.0, [a0, a1, a2, a3, a4, a5, a6, a7], tail)
 }
 
-/// `a` and `b` over their common length: their chunks of eight, side by side, and the
-/// pairs of the tail.
+/// Two vectors' chunks of eight, side by side.
 type Eights<'a, T> =
     core::iter::Zip<core::slice::ChunksExact<'a, T>, core::slice::ChunksExact<'a, T>>;
+/// Two vectors' last `len mod 8` components, side by side.
 type Tail<'a, T> = core::iter::Zip<core::slice::Iter<'a, T>, core::slice::Iter<'a, T>>;
 
+/// `a` and `b` over their common length: their chunks of eight and their tail.
 #[inline(always)]
 fn split<'a, T>(a: &'a [T], b: &'a [T]) -> (Eights<'a, T>, Tail<'a, T>) {
     let n = a.len().min(b.len());
