@@ -366,6 +366,76 @@ mod tests {
     use crate::Config;
     use crate::Vector6;
 
+    /// The check's norm: the weights' norm of a finite state (nalgebra's `norm`, to the
+    /// bit, with and without the bias weights), not finite when any value of the state is
+    /// not, and infinite when finite weights overflow their sum of squares: the same
+    /// verdicts as the default, which tests the whole state first.
+    #[test]
+    fn finite_weights_norm_is_the_norm_of_a_finite_state_only() {
+        struct WholeState<'a>(&'a Critic);
+        impl Controller for WholeState<'_> {
+            type State = CriticState;
+            crate::dense_stages!(CriticState, f64);
+            fn initial_state(&self) -> CriticState {
+                self.0.initial_state()
+            }
+            fn evaluate(
+                &self,
+                x: &CriticState,
+                m: &Measurement,
+                truth: &Truth,
+                s: &Setpoint,
+            ) -> (Command, CriticState) {
+                self.0.evaluate(x, m, truth, s)
+            }
+            fn weights_norm(&self, x: &CriticState) -> f64 {
+                self.0.weights_norm(x)
+            }
+        }
+        for bias in [0.0, 1.0] {
+            let mut cfg = Config::default();
+            cfg.controller.bias = bias;
+            let p = cfg.validate().unwrap();
+            let critic = p.controller().critic();
+            let mut x = critic.initial_state();
+            x.w = Weights::from_fn(|i, j| libm::sin(1.7 * i as f64 - 0.3 * j as f64));
+            x.w0 = Vec6::from_fn(|i, _| 0.1 * i as f64 - 0.2);
+            let want = if bias == 0.0 {
+                x.w.norm()
+            } else {
+                (x.w.norm_squared() + x.w0.norm_squared()).sqrt()
+            };
+            assert_eq!(critic.weights_norm(&x).to_bits(), want.to_bits());
+            assert_eq!(critic.finite_weights_norm(&x).to_bits(), want.to_bits());
+            let default = WholeState(&critic);
+            let verdict = |x: &CriticState| {
+                let (a, b) = (
+                    critic.finite_weights_norm(x),
+                    default.finite_weights_norm(x),
+                );
+                assert_eq!(a.is_finite(), b.is_finite());
+                a
+            };
+            for bad in [f64::NAN, f64::INFINITY] {
+                for field in 0..4 {
+                    let mut y = x;
+                    match field {
+                        0 => y.w[(7, 3)] = bad,
+                        1 => y.w0[2] = bad,
+                        2 => y.rho[4] = bad,
+                        _ => y.z_hat[5] = bad,
+                    }
+                    assert!(!verdict(&y).is_finite(), "{bad} in field {field}");
+                }
+            }
+            let mut huge = x;
+            huge.w.fill(1e160);
+            let n = verdict(&huge);
+            assert_eq!(n, f64::INFINITY);
+            assert!(huge.all_finite());
+        }
+    }
+
     /// With Gamma = 0, P = 0 and K = 0 the critic is the PD controller (3.49).
     #[test]
     fn critic_without_learning_critic_or_robust_term_is_pd() {
