@@ -282,7 +282,7 @@ impl<T: Real> Controller<T> for Critic<T> {
         rate: &mut CriticState<T>,
     ) -> Command<T> {
         let (gamma, leak) = self.learning_rates();
-        // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, one pass.
+        // (3.21) and (3.26): f_hat = W^T phi, W' = Gamma phi s^T - kappa Gamma W, by column.
         self.law(x, m, truth, sp, rate, |w, phi, s, w_dot| {
             estimate_and_rate(w, phi, s, gamma, leak, w_dot)
         })
