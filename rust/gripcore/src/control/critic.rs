@@ -19,7 +19,7 @@
 //! `w0' = Gamma bias s - kappa Gamma w0`).
 //!
 //! The law is written once (`Critic::law`) for both forms of the weights: the dense
-//! `W` of the state (its rate from the fused pass of [`super::nn`]) and the coefficients
+//! `W` of the state (its estimate and rate column by column, [`super::nn`]) and the coefficients
 //! the continuous loop's RK4 stages carry ([`super::weight_stages`]).
 
 use super::design::Design;
