@@ -211,46 +211,6 @@ pub fn rk4_in_place<S: State>(
     S::accumulate(out, sixth, k);
 }
 
-/// A state stepped in place: the state now and the next one, which a step writes beside
-/// it (a loop over a state of a kilobyte or more keeps both here rather than copying the
-/// state out and back at every step).
-#[derive(Debug, Clone)]
-pub struct InPlace<S> {
-    now: S,
-    next: S,
-}
-
-impl<S: State> InPlace<S> {
-    /// Starting from `x`.
-    pub fn new(x: S) -> Self {
-        InPlace { now: x, next: x }
-    }
-
-    /// The state now.
-    #[inline(always)]
-    pub fn now(&self) -> &S {
-        &self.now
-    }
-
-    /// The state now, to change in place.
-    #[inline(always)]
-    pub fn now_mut(&mut self) -> &mut S {
-        &mut self.now
-    }
-
-    /// The state now and the next one (for a step to write), borrowed apart.
-    #[inline(always)]
-    pub fn parts(&mut self) -> (&S, &mut S) {
-        (&self.now, &mut self.next)
-    }
-
-    /// The next state becomes the state now.
-    #[inline(always)]
-    pub fn commit(&mut self) {
-        self.now = self.next;
-    }
-}
-
 /// The right-hand side of [`rk4_in_place`]: `rate(c, y, k)` writes the rate at the stage
 /// point `y`, `c` after the step's start, into `k`. A closure is one; the sampled loop's
 /// plant stages are a type of their own, whose `rate` is always inlined (a closure's body
@@ -339,22 +299,19 @@ mod tests {
         };
         let h = 0.05;
         let mut by_value = Vector2::new(0.4, -0.2);
-        let mut work = InPlace::new(by_value);
+        let mut x = by_value;
         for _ in 0..5 {
             by_value = rk4(&by_value, h, |c, y: &Vector2<f64>| {
                 let mut k = Vector2::zeros();
                 f(c, y, &mut k);
                 k
             });
-            let (x, next) = work.parts();
-            let (mut k, mut y) = (*x, *x);
-            f(0.0, x, &mut k);
-            rk4_in_place(x, h, &mut k, &mut y, next, f);
-            work.commit();
-            assert_eq!(work.now().map(f64::to_bits), by_value.map(f64::to_bits));
+            let (mut k, mut y, mut next) = (x, x, x);
+            f(0.0, &x, &mut k);
+            rk4_in_place(&x, h, &mut k, &mut y, &mut next, f);
+            x = next;
+            assert_eq!(x.map(f64::to_bits), by_value.map(f64::to_bits));
         }
-        work.now_mut()[0] = 7.0;
-        assert_eq!(work.now()[0], 7.0);
     }
 
     #[test]

@@ -323,15 +323,9 @@ impl<T: Real> Controller<T> for Critic<T> {
     }
 
     #[inline(always)]
-    fn stage_end(
-        &self,
-        start: &CriticState<T>,
-        memo: &StageInputs<T>,
-        end: &CriticStage<T>,
-        next: &mut CriticState<T>,
-    ) {
-        memo.finish(&start.w, &end.w, self.params.gamma, &mut next.w);
-        (next.w0, next.rho, next.z_hat) = (end.w0, end.rho, end.z_hat);
+    fn stage_end(&self, memo: &StageInputs<T>, end: &CriticStage<T>, x: &mut CriticState<T>) {
+        memo.finish(&end.w, self.params.gamma, &mut x.w);
+        (x.w0, x.rho, x.z_hat) = (end.w0, end.rho, end.z_hat);
     }
 
     fn weights_norm(&self, x: &CriticState<T>) -> f64 {

@@ -109,14 +109,10 @@ pub trait Controller<T: Real = f64> {
         rate: &mut Self::Stage,
     ) -> Command<T>;
 
-    /// The state at the end of the step from `start` whose stage point there is `end`.
-    fn stage_end(
-        &self,
-        start: &Self::State,
-        memo: &Self::Memo,
-        end: &Self::Stage,
-        next: &mut Self::State,
-    );
+    /// The state at the end of a step whose stage point there is `end`, written over `x`,
+    /// the state at the step's start (the loop steps in place: a kilobyte of weights is
+    /// not copied out and back).
+    fn stage_end(&self, memo: &Self::Memo, end: &Self::Stage, x: &mut Self::State);
 }
 
 /// The stages of a law whose state RK4 carries as it is (see [`Controller::Stage`]):
@@ -147,8 +143,8 @@ macro_rules! dense_stages {
         }
 
         #[inline(always)]
-        fn stage_end(&self, _: &$state, _: &(), end: &$state, next: &mut $state) {
-            *next = *end;
+        fn stage_end(&self, _: &(), end: &$state, x: &mut $state) {
+            *x = *end;
         }
     };
 }

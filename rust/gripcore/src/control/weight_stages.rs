@@ -104,13 +104,14 @@ impl<T: Real> StageInputs<T> {
         }
     }
 
-    /// The weights at the step's end, `c_0 W + sum_j (c_j gamma s_j) phi_j^T`, into `out`,
-    /// in one pass. Stages not recorded add exact zeros (their `c_j`, `phi_j`, `s_j` are 0).
+    /// The weights at the step's end, `c_0 W + sum_j (c_j gamma s_j) phi_j^T`, written over
+    /// `w`, the weights at its start, in one pass. Stages not recorded add exact zeros
+    /// (their `c_j`, `phi_j`, `s_j` are 0).
     #[inline(always)]
-    pub fn finish(&self, w: &Weights<T>, c: &Coefficients<T>, gamma: T, out: &mut Weights<T>) {
+    pub fn finish(&self, c: &Coefficients<T>, gamma: T, w: &mut Weights<T>) {
         // u_j = c_j gamma s_j; then column by column, each weight formed once as
         // c_0 w + u_0j phi_0 + u_1j phi_1 + ..., in that order (a loop over the rows that
-        // vectorises, reading each input once and writing each weight once).
+        // vectorises, reading each input once and writing each weight where it was read).
         let mut u = [Vec6::zeros(); STAGES];
         for (u_j, (s_j, &c_j)) in u
             .iter_mut()
@@ -119,12 +120,11 @@ impl<T: Real> StageInputs<T> {
             *u_j = s_j * (c_j * gamma);
         }
         let [p0, p1, p2, p3] = self.phi.each_ref().map(|p| p.as_slice());
-        let columns = out.as_mut_slice().chunks_exact_mut(INPUTS);
-        for (a, (o, w_a)) in columns.zip(w.as_slice().chunks_exact(INPUTS)).enumerate() {
+        for (a, w_a) in w.as_mut_slice().chunks_exact_mut(INPUTS).enumerate() {
             let [u0, u1, u2, u3] = u.map(|u_j| u_j.get(a).copied().unwrap_or_else(T::zero));
             let inputs = p0.iter().zip(p1).zip(p2.iter().zip(p3));
-            for ((o, &w_ra), ((&f0, &f1), (&f2, &f3))) in o.iter_mut().zip(w_a).zip(inputs) {
-                *o = c.x * w_ra + u0 * f0 + u1 * f1 + u2 * f2 + u3 * f3;
+            for (w_ra, ((&f0, &f1), (&f2, &f3))) in w_a.iter_mut().zip(inputs) {
+                *w_ra = c.x * *w_ra + u0 * f0 + u1 * f1 + u2 * f2 + u3 * f3;
             }
         }
     }
@@ -171,8 +171,8 @@ mod tests {
         let (mut k, mut y, mut end) = (x, x, x);
         rate(0.0, &x, &mut k);
         rk4_in_place(&x, h, &mut k, &mut y, &mut end, &mut rate);
-        let mut out = Weights::zeros();
-        memo.finish(w, &end, gamma, &mut out);
+        let mut out = *w;
+        memo.finish(&end, gamma, &mut out);
         out
     }
 

@@ -17,7 +17,7 @@ use super::switches::{Modes, Switches};
 use crate::control::sampled::tick;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, POSITION_BOUND};
-use crate::integrate::{rk4_in_place, InPlace, Rate};
+use crate::integrate::{rk4_in_place, Rate};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
 
@@ -72,7 +72,8 @@ pub(super) struct Model<C: Controller> {
 #[derive(Debug, Clone)]
 pub struct ClosedLoop<C: Controller> {
     pub(super) model: Model<C>,
-    state: InPlace<Joined<C>>,
+    /// The joined state now; a step writes its end over it.
+    state: Joined<C>,
     /// The weights' norm of the state now, for its sample (computed once a step, by the
     /// check after it).
     weights_norm: f64,
@@ -116,7 +117,7 @@ impl<C: Controller> ClosedLoop<C> {
                 env: Environment::new(*p.disturbance(), *p.noise(), p.sim().seed),
                 controller,
             },
-            state: InPlace::new(start),
+            state: start,
             weights_norm,
             modes: Modes {
                 touching: p.plant().contact.touching(&reference.start),
@@ -128,12 +129,12 @@ impl<C: Controller> ClosedLoop<C> {
 
     /// The plant's state now.
     pub fn plant_state(&self) -> &PlantState {
-        &self.state.now().0
+        &self.state.0
     }
 
     /// The controller's state now.
     pub fn controller_state(&self) -> &C::State {
-        &self.state.now().1
+        &self.state.1
     }
 
     /// The control law (its parameters).
@@ -231,26 +232,29 @@ impl<C: Controller> Model<C> {
         self.plant_rate(t, &y.0, &s.plant, &cmd.tau, draw, &mut out.0);
     }
 
-    /// One RK4 step of the joined state from `x` at `t`, sensed there as `first`, on the
-    /// frozen sides if given, into `next`; returns the command at its start.
+    /// One RK4 step of the joined state `x` from `t`, sensed there as `first`, on the
+    /// frozen sides if given, written over `x`. Returns the command at its start, and the
+    /// step's start too when `keep` says so of the plant's state at its end (a switch to
+    /// meet from there).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn joined_step(
         &self,
         t: f64,
         h: f64,
-        x: &Joined<C>,
+        x: &mut Joined<C>,
         first: &Sensed,
         draw: &Draw,
         frozen: Option<&Modes>,
-        next: &mut Joined<C>,
-    ) -> Command {
+        keep: impl FnOnce(&PlantState) -> bool,
+    ) -> (Command, Option<Joined<C>>) {
         let controller = &self.controller;
         let (point, mut memo) = controller.stage_start(&x.1);
         let from: Point<C> = (x.0, point);
         let (mut k, mut y, mut end) = (from, from, from);
+        let start = &*x;
         let cmd = controller.evaluate_stage(
-            &x.1,
+            &start.1,
             &mut memo,
             &from.1,
             &first.measurement,
@@ -258,14 +262,16 @@ impl<C: Controller> Model<C> {
             &first.setpoint,
             &mut k.1,
         );
-        self.plant_rate(t, &x.0, &first.plant, &cmd.tau, draw, &mut k.0);
+        self.plant_rate(t, &start.0, &first.plant, &cmd.tau, draw, &mut k.0);
         let stages = |c: f64, y: &Point<C>, k: &mut Point<C>| {
-            self.stage_rate(t + c, &x.1, &mut memo, y, draw, frozen, k)
+            self.stage_rate(t + c, &start.1, &mut memo, y, draw, frozen, k)
         };
         rk4_in_place(&from, h, &mut k, &mut y, &mut end, stages);
-        next.0 = end.0;
-        controller.stage_end(&x.1, &memo, &end.1, &mut next.1);
-        cmd
+        // Copied only when kept (a kilobyte for the critic).
+        let kept = if keep(&end.0) { Some(*x) } else { None };
+        x.0 = end.0;
+        controller.stage_end(&memo, &end.1, &mut x.1);
+        (cmd, kept)
     }
 
     /// One RK4 step of the joined state on frozen sides.
@@ -280,7 +286,7 @@ impl<C: Controller> Model<C> {
     ) -> Joined<C> {
         let first = self.sense(t, &x.0, draw, modes);
         let mut next = *x;
-        self.joined_step(t, h, x, &first, draw, Some(modes), &mut next);
+        self.joined_step(t, h, &mut next, &first, draw, Some(modes), |_| false);
         next
     }
 
@@ -319,26 +325,27 @@ impl<C: Controller> ClosedLoop<C> {
         let model = &self.model;
         let h = model.sim.step_length(k);
         let locate = model.sim.switches == Switches::Locate && !model.sim.is_sampled();
-        let modes = self.modes_now(locate, t, &self.state.now().0.q);
-        let s = model.sense(t, &self.state.now().0, draw, &modes);
+        let modes = self.modes_now(locate, t, &self.state.0.q);
+        let s = model.sense(t, &self.state.0, draw, &modes);
         let cmd = match model.sim.is_sampled() {
             false => {
-                // The next state is written beside this one, in the loop's own memory.
-                let (x, next) = self.state.parts();
+                // The step's end is written over its start, which is kept only when a
+                // switch inside the step is met from there.
                 let frozen = locate.then_some(&modes);
-                let cmd = model.joined_step(t, h, x, &s, draw, frozen, next);
+                let crosses = |end: &PlantState| locate && model.crosses(t, h, end, &modes);
+                let (cmd, start) =
+                    model.joined_step(t, h, &mut self.state, &s, draw, frozen, crosses);
                 let mut modes = modes;
-                if locate {
-                    model.meet_switches(t, h, x, next, draw, &mut modes);
+                if let Some(start) = start {
+                    model.meet_switches(t, h, &start, &mut self.state, draw, &mut modes);
                 }
-                self.state.commit();
                 self.modes = modes;
                 cmd
             }
             true => {
                 // The last period may be shorter (t_end not a whole number of them): the
                 // controller's Euler step is as long as the period it holds for.
-                let now = self.state.now_mut();
+                let now = &mut self.state;
                 let cmd = tick(
                     &model.controller,
                     &mut now.1,
@@ -378,7 +385,7 @@ impl<C: Controller> ClosedLoop<C> {
     fn peek(&self, t: f64, draw: &Draw) -> (Command, Sensed) {
         let model = &self.model;
         let locate = model.sim.switches == Switches::Locate && !model.sim.is_sampled();
-        let (x, c) = self.state.now();
+        let (x, c) = &self.state;
         let modes = self.modes_now(locate, t, &x.q);
         let s = model.sense(t, x, draw, &modes);
         let (cmd, _) = model
@@ -390,7 +397,7 @@ impl<C: Controller> ClosedLoop<C> {
     /// Whether the state now is out of bounds or not finite; also takes its weights' norm
     /// for the next sample.
     fn check(&mut self, t: f64) -> Option<Divergence> {
-        let (x, state) = self.state.now();
+        let (x, state) = &self.state;
         let controller = &self.model.controller;
         // NaN unless the controller's state is finite throughout.
         self.weights_norm = controller.finite_weights_norm(state);
@@ -416,7 +423,7 @@ impl<C: Controller> ClosedLoop<C> {
     pub fn step(&mut self) -> Step {
         let k = self.taken;
         let t = self.time(k);
-        let x = self.state.now().0;
+        let x = self.state.0;
         let weights_norm = self.weights_norm;
         let draw = self.model.env.draw();
         let last = k >= self.model.sim.steps;

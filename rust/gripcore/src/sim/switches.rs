@@ -6,6 +6,7 @@
 use super::closed_loop::{Joined, Model};
 use super::disturbance::Draw;
 use crate::control::Controller;
+use crate::plant::PlantState;
 
 /// What a continuous-mode step does where the right-hand side jumps inside it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -70,12 +71,13 @@ fn locate(
 }
 
 impl<C: Controller> Model<C> {
-    /// Whether the step from `t` of length `h` that ends at `full` on the sides `modes`
-    /// crosses a switch: a contact side that differs at its end, or the path's end inside it.
+    /// Whether the step from `t` of length `h` whose plant ends at `end` on the sides
+    /// `modes` crosses a switch: a contact side that differs at its end, or the path's end
+    /// inside it.
     #[inline]
-    fn crosses(&self, t: f64, h: f64, full: &Joined<C>, modes: &Modes) -> bool {
+    pub(super) fn crosses(&self, t: f64, h: f64, end: &PlantState, modes: &Modes) -> bool {
         let path_ends = modes.moving && self.reference.duration < t + h;
-        path_ends || self.plant.contact.touching(&full.0.q) != modes.touching
+        path_ends || self.plant.contact.touching(&end.q) != modes.touching
     }
 
     /// Meet the switches inside the step `x -> full` of length `h` from `t` (taken on the
@@ -91,7 +93,7 @@ impl<C: Controller> Model<C> {
         draw: &Draw,
         modes: &mut Modes,
     ) {
-        if !self.crosses(t, h, full, modes) {
+        if !self.crosses(t, h, &full.0, modes) {
             return;
         }
         let (mut t, mut h, mut x) = (t, h, *x);
