@@ -23,7 +23,7 @@
 //! Error bound (tested in this module against `libm`, itself within 1 ulp of the exact
 //! value): within 1 ulp of `libm::exp` (the same double for about 97 % of arguments) over the whole finite range of normal results, so
 //! within 2 ulp of the exact value; exact at 0; `+inf` above 709.79, 0 below -745.2, NaN
-//! for NaN. `tanh` has no such hot use and is `libm`'s (pure Rust, the same on every
+//! for NaN (IEEE arithmetic carries it through; no branch or select tests for it). `tanh` has no such hot use and is `libm`'s (pure Rust, the same on every
 //! target).
 
 /// ln 2 = `LN2_HI + LN2_LO`; `LN2_HI` has 21 trailing zero bits (fdlibm's split).
@@ -97,12 +97,9 @@ macro_rules! exp_in {
             let pow2 = |k: $int| {
                 $t::from_bits(((k + bias) as $bits) << ($t::MANTISSA_DIGITS - 1))
             };
-            let y = e_r * pow2(k1) * pow2(k2);
-            if x.is_nan() {
-                x
-            } else {
-                y
-            }
+            // A NaN `x` stays NaN through the clamp and makes `e_r` NaN: no select needed
+            // (the result is a quiet NaN, not `x`'s own payload).
+            e_r * pow2(k1) * pow2(k2)
         }
     };
 }
@@ -175,7 +172,17 @@ mod tests {
     fn special_values() {
         assert_eq!(exp(0.0).to_bits(), 1.0_f64.to_bits());
         assert_eq!(exp(-0.0), 1.0);
-        assert!(exp(f64::NAN).is_nan());
+        // NaN in, NaN out, of any sign and payload (signalling ones too), with no test for
+        // it: the clamp passes a NaN on and IEEE arithmetic keeps it.
+        for bits in [
+            0x7ff8_0000_0000_0000,
+            0xfff8_0000_0000_0000,
+            0x7ff0_0000_0000_0001_u64,
+            0xfff4_0000_0000_0123,
+            0x7fff_ffff_ffff_ffff,
+        ] {
+            assert!(exp(f64::from_bits(bits)).is_nan(), "{bits:#x}");
+        }
         assert_eq!(exp(f64::INFINITY), f64::INFINITY);
         assert_eq!(exp(f64::NEG_INFINITY), 0.0);
         assert_eq!(exp(709.79), f64::INFINITY);
@@ -208,7 +215,9 @@ mod tests {
         }
         assert!(worst <= 1, "largest difference from libm: {worst} ulp");
         assert_eq!(exp_f32(0.0), 1.0);
-        assert!(exp_f32(f32::NAN).is_nan());
+        for bits in [0x7fc0_0000, 0xffc0_0000, 0x7f80_0001_u32, 0xffa0_0123] {
+            assert!(exp_f32(f32::from_bits(bits)).is_nan(), "{bits:#x}");
+        }
         assert_eq!(exp_f32(89.0), f32::INFINITY);
         assert_eq!(exp_f32(-104.0), 0.0);
         assert!(exp_f32(-100.0) > 0.0);
@@ -217,13 +226,20 @@ mod tests {
     /// The form vectorises: a loop over a slice gives the scalar function's bits.
     #[test]
     fn slice_loop_gives_the_scalar_bits() {
-        let xs: [f64; 24] = core::array::from_fn(|i| (i as f64 - 11.5) * 0.37);
+        let mut xs: [f64; 24] = core::array::from_fn(|i| (i as f64 - 11.5) * 0.37);
+        xs[5] = f64::NAN;
+        xs[6] = -800.0;
+        xs[7] = 709.7;
         let mut ys = xs;
         for y in ys.iter_mut() {
             *y = exp(*y);
         }
         for (x, y) in xs.iter().zip(ys) {
-            assert_eq!(y.to_bits(), exp(*x).to_bits());
+            assert!(
+                y.to_bits() == exp(*x).to_bits() || (x.is_nan() && y.is_nan()),
+                "{x}"
+            );
         }
+        assert!(ys[5].is_nan() && ys[6] == 0.0 && ys[7].is_finite());
     }
 }
