@@ -48,10 +48,15 @@ impl<T: Real> Design<T> {
     /// sum's value, since the other terms are zeros (only a zero's sign may differ, and
     /// `sigma'` is even at 0). A non-finite `h` makes the zero terms NaN, so then, as for a
     /// dense `B`, the full product is formed.
+    ///
+    /// `h` is tested by its sum, one add per input: a NaN or an infinity in `h` makes the
+    /// sum NaN or infinite (IEEE sums never turn back to finite). A finite `h` whose sum
+    /// overflows takes the full product too, which gives the selection's values.
     #[inline]
     pub fn apply(&self, h: &Input<T>) -> Vec6<T> {
+        let sum = h.iter().fold(T::zero(), |acc, &x| acc + x);
         match &self.selection {
-            Some(selection) if crate::integrate::all_finite(h.as_slice()) => {
+            Some(selection) if sum.is_finite() => {
                 let mut hbar = Vec6::zeros();
                 for (o, &(j, b)) in hbar.as_mut_slice().iter_mut().zip(selection) {
                     *o = h.as_slice().get(j).map_or(T::zero(), |&hj| b * hj);
@@ -88,11 +93,22 @@ mod tests {
             let d = Design::new(m);
             assert_eq!(d.selects(), selects);
             assert_eq!(d.apply(&h), m * h);
-            let mut bad = h;
-            bad[17] = f64::INFINITY;
-            let (got, want) = (d.apply(&bad), m * bad);
-            for (g, w) in got.iter().zip(want.iter()) {
-                assert!(g == w || (g.is_nan() && w.is_nan()), "{got} vs {want}");
+            // Non-finite inputs (one infinity, opposite ones, a NaN) give the dense NaNs;
+            // a finite h whose sum overflows gives the dense values.
+            let mut overflow = h;
+            (overflow[0], overflow[20]) = (f64::MAX, f64::MAX);
+            let bad = |i: usize, x: f64| {
+                let mut b = h;
+                b[i] = x;
+                b
+            };
+            let mut opposite = bad(3, f64::INFINITY);
+            opposite[9] = f64::NEG_INFINITY;
+            for input in [bad(17, f64::INFINITY), bad(2, f64::NAN), opposite, overflow] {
+                let (got, want) = (d.apply(&input), m * input);
+                for (g, w) in got.iter().zip(want.iter()) {
+                    assert!(g == w || (g.is_nan() && w.is_nan()), "{got} vs {want}");
+                }
             }
         }
     }
