@@ -51,15 +51,16 @@ impl<T: Real> ForceLoop<T> {
     /// `tau_f = lambda_d + Kf lambda_e` where the gate is open, 0 where it is shut, N.
     #[inline]
     pub fn torque(&self, lambda: &Vec6<T>, lambda_d: &Vec6<T>) -> Vec6<T> {
-        let lambda_e = Self::error(lambda, lambda_d);
+        let f = lambda_d + self.kf.component_mul(&Self::error(lambda, lambda_d));
         // Select, not multiply by the gate: a shut gate gives 0 even for an infinite term.
-        (lambda_d + self.kf.component_mul(&lambda_e)).zip_map(&self.active(lambda), |f, on| {
-            if on > T::zero() {
-                f
-            } else {
-                T::zero()
+        // The rule of `active`, as one select per axis.
+        match self.gate {
+            ForceGate::Always => f,
+            ForceGate::Off => Vec6::zeros(),
+            ForceGate::Contact => {
+                f.zip_map(lambda, |f, l| if l > T::zero() { f } else { T::zero() })
             }
-        })
+        }
     }
 }
 
@@ -95,5 +96,15 @@ mod tests {
             assert!((on_contact[i] - want).abs() < 1e-12);
         }
         assert_eq!(off, Vector6::zeros());
+        // Where the gate is shut the torque is 0 even for an infinite term, and it is
+        // open exactly where `active` says.
+        let huge = Vector6::repeat(f64::INFINITY);
+        for gate in [ForceGate::Contact, ForceGate::Always, ForceGate::Off] {
+            let fl = ForceLoop { kf, gate };
+            let tau = fl.torque(&lambda, &huge);
+            for (t, on) in tau.iter().zip(fl.active(&lambda).iter()) {
+                assert_eq!(*t, if *on > 0.0 { f64::INFINITY } else { 0.0 });
+            }
+        }
     }
 }
