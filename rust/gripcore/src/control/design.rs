@@ -49,12 +49,18 @@ impl<T: Real> Design<T> {
     /// `sigma'` is even at 0). A non-finite `h` makes the zero terms NaN, so then, as for a
     /// dense `B`, the full product is formed.
     ///
-    /// `h` is tested by its sum, one add per input: a NaN or an infinity in `h` makes the
+    /// `h` is tested by its sum, one add per input (two partial sums, of the even and the
+    /// odd inputs, so a pair is one two-wide add): a NaN or an infinity in `h` makes the
     /// sum NaN or infinite (IEEE sums never turn back to finite). A finite `h` whose sum
     /// overflows takes the full product too, which gives the selection's values.
     #[inline]
     pub fn apply(&self, h: &Input<T>) -> Vec6<T> {
-        let sum = h.iter().fold(T::zero(), |acc, &x| acc + x);
+        let pairs = h.as_slice().chunks_exact(2);
+        let [even, odd] = pairs.fold([T::zero(); 2], |[e, o], p| match p {
+            [x, y] => [e + *x, o + *y],
+            _ => [e, o],
+        });
+        let sum = even + odd;
         match &self.selection {
             Some(selection) if sum.is_finite() => {
                 let mut hbar = Vec6::zeros();
