@@ -54,15 +54,26 @@ struct SumOfSquares {
     ssq: f64,
 }
 
+/// `v.amax()` to the bit, NaNs included: nalgebra's fold `a = if a >= |b| { a } else { |b| }`
+/// from `|v_0|`, written `a > |b|`, which picks the same value (two equal absolute values
+/// have the same bits) and the same NaN (`|b|` when either is NaN), as one max instruction
+/// per component where nalgebra's form compiled to a compare and a blend.
+#[inline(always)]
+fn amax(v: &Vector6) -> f64 {
+    let mut abs = v.iter().map(|x| x.abs());
+    let first = abs.next().unwrap_or(0.0);
+    abs.fold(first, |a, b| if a > b { a } else { b })
+}
+
 impl SumOfSquares {
     const ZERO: SumOfSquares = SumOfSquares {
         scale: 0.0,
         ssq: 0.0,
     };
 
+    /// Add the squares of `v`, whose largest absolute value is `a` (`amax(v)`).
     #[inline]
-    fn add(&mut self, v: &Vector6) {
-        let a = v.amax();
+    fn add(&mut self, v: &Vector6, a: f64) {
         if a == 0.0 {
             return;
         }
@@ -121,9 +132,9 @@ impl MetricsAccumulator {
     #[inline]
     pub fn observe(&mut self, o: &Observation<'_>) {
         let m = &mut self.m;
-        let e_max = o.e.amax();
-        self.sum_e2.add(o.e);
-        self.sum_nn2.add(o.nn_error);
+        let e_max = amax(o.e);
+        self.sum_e2.add(o.e, e_max);
+        self.sum_nn2.add(o.nn_error, amax(o.nn_error));
         self.count += 1;
         m.max_tracking_error = m.max_tracking_error.max(e_max);
         if o.t >= 1.0 {
@@ -196,6 +207,20 @@ impl MetricsAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        /// `amax` is nalgebra's, bit for bit, for any values: signed zeros, infinities
+        /// and NaNs of any sign and payload included.
+        #[test]
+        fn amax_is_nalgebras(bits in proptest::array::uniform6(proptest::prop_oneof![
+            proptest::num::u64::ANY,
+            proptest::sample::select(vec![0u64, 1 << 63, 0x7ff0 << 48, 0xfff0 << 48,
+                0x7ff8 << 48, 0xfff8_0000_0000_0001, 0x3ff0 << 48, 0xbff0 << 48]),
+        ])) {
+            let v = Vector6::from_fn(|i, _| f64::from_bits(bits[i]));
+            proptest::prop_assert_eq!(amax(&v).to_bits(), v.amax().to_bits());
+        }
+    }
 
     #[test]
     fn metrics_of_a_known_sequence() {
