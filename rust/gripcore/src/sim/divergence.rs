@@ -14,14 +14,15 @@ use crate::Vector6;
 /// the `Plant` trait may not give its friction; then `f(h)` is NaN by design).
 pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Divergence> {
     // The fast path: every value finite (one branch-free pass); only a failing sample is
-    // searched for its first non-finite value. `a * 0` is `±0` for a finite `a` and NaN
-    // for an infinite or NaN one, so per-axis sums of them are all 0 exactly when every
-    // value is finite: one vectorised pass and one reduction for the whole sample.
+    // searched for its first non-finite value. A NaN or an infinity makes a sum NaN or
+    // infinite (IEEE sums never turn back to finite), so per-axis sums of the values are
+    // all finite when every value is: one vectorised pass of adds and one reduction for
+    // the whole sample. Finite values whose sum overflows are searched too, and found fine.
     let c = &r.command;
     let mut lanes = [0.0; crate::AXES];
     let mut add = |v: &Vector6| {
         for (l, a) in lanes.iter_mut().zip(v.as_slice()) {
-            *l += a * 0.0;
+            *l += a;
         }
     };
     for v in [&c.tau, &c.pd, &c.nn, &c.robust, &c.force, &c.f_hat] {
@@ -35,7 +36,7 @@ pub(super) fn sample_divergence(r: &Record, model_known: bool) -> Option<Diverge
     }
     let finite = lanes
         .iter()
-        .fold(r.weights_norm.is_finite(), |ok, l| ok & (*l == 0.0));
+        .fold(r.weights_norm.is_finite(), |ok, l| ok & l.is_finite());
     if finite {
         return None;
     }
@@ -148,6 +149,11 @@ mod tests {
     #[test]
     fn fast_path_finds_every_non_finite_value() {
         assert_eq!(sample_divergence(&finite_record(), true), None);
+        // Finite values whose sums overflow are searched, and found fine.
+        let mut big = finite_record();
+        (big.command.tau, big.command.pd) = (Vector6::repeat(f64::MAX), Vector6::repeat(f64::MAX));
+        big.f_true = Vector6::repeat(-f64::MAX);
+        assert_eq!(sample_divergence(&big, true), None);
         for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
             for axis in 0..crate::AXES {
                 for field in 0..10 {
