@@ -21,10 +21,11 @@
 //! range come out right without a branch.
 //!
 //! Error bound (tested in this module against `libm`, itself within 1 ulp of the exact
-//! value): within 1 ulp of `libm::exp` (the same double for about 97 % of arguments) over the whole finite range of normal results, so
-//! within 2 ulp of the exact value; exact at 0; `+inf` above 709.79, 0 below -745.2, NaN
-//! for NaN (IEEE arithmetic carries it through; no branch or select tests for it). `tanh` has no such hot use and is `libm`'s (pure Rust, the same on every
-//! target).
+//! value): within 1 ulp of `libm::exp` (the same double for about 97 % of arguments) over
+//! the whole finite range of normal results, so within 2 ulp of the exact value; exact at
+//! 0; `+inf` above 709.79, 0 below -745.2, NaN for NaN (IEEE arithmetic carries it
+//! through; no branch or select tests for it). `tanh` has no such hot use and is `libm`'s
+//! (pure Rust, the same on every target).
 
 /// ln 2 = `LN2_HI + LN2_LO`; `LN2_HI` has 21 trailing zero bits (fdlibm's split).
 const LN2_HI: f64 = 6.931_471_803_691_238e-1;
