@@ -5,7 +5,7 @@ Scenario: paper Case 2 (``gripcore.presets.paper_case2(controller=...)``, 12 s: 
 straight-line path to the contact point, then 0.5 N per axis with the contact-gated force
 loop), with the ``critic`` and the ``pd`` controllers. Every peer runs in this process, in
 turn, on the parameters of the same ``Config`` (``Config.to_core()``); the peers' model is
-``benches/numpy_model.py`` (written from DESIGN.md section 2, not imported from tests/).
+``benches/numpy_model.py`` (written from docs/design.md section 2, not imported from tests/).
 
 Rows, per controller:
 

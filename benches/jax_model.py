@@ -1,4 +1,4 @@
-"""The model of ``benches/numpy_model.py`` (DESIGN.md section 2, paper Case 2) in JAX as a
+"""The model of ``benches/numpy_model.py`` (docs/design.md section 2, paper Case 2) in JAX as a
 JAX user writes it: the same right-hand side in ``jax.numpy`` over the six axes, plain
 fixed-step RK4 (no switch location: compare with gripcore's ``sim.switches = "ignore"``)
 in a ``lax.scan``, ``jit``-compiled; batches by ``vmap`` over per-run ``Kv`` and

@@ -1,4 +1,4 @@
-"""The model of ``benches/numpy_model.py`` (DESIGN.md section 2, paper Case 2) as a
+"""The model of ``benches/numpy_model.py`` (docs/design.md section 2, paper Case 2) as a
 performance-minded user ports it to ``numba.njit``: scalar loops over the six axes, the
 right-hand side writing into preallocated arrays, plain fixed-step RK4 on the flat state
 (no switch location: compare with gripcore's ``sim.switches = "ignore"``).

@@ -1,4 +1,4 @@
-"""The gripper model of DESIGN.md section 2 written the way a NumPy user would write it:
+"""The gripper model of docs/design.md section 2 written the way a NumPy user would write it:
 one right-hand side over the flat state vector, vectorised over the six axes. Used by
 ``benches/compare.py`` for the NumPy fixed-step RK4 row and as the right-hand side handed
 to SciPy's ``solve_ivp`` and to python-control's ``nlsys``.

@@ -1,4 +1,4 @@
-"""An independent plain-NumPy model of DESIGN.md section 2, used to check the Rust core
+"""An independent plain-NumPy model of docs/design.md section 2, used to check the Rust core
 value by value. Written from the equations only; it does not import gripcore.
 
 Main case: the ``pd`` controller in continuous mode. Also: the ``pid`` baseline (its

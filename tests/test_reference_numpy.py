@@ -1,5 +1,5 @@
 """The Rust core against an independent NumPy model (tests/numpy_reference.py) of
-DESIGN.md section 2: pd controller in continuous mode (RK4 on the joined state), plus
+docs/design.md section 2: pd controller in continuous mode (RK4 on the joined state), plus
 the pid baseline and the sampled mode.
 
 Observed agreement over 11 s runs through contact (dt = 1e-3): q, z <= 1.5e-15,

@@ -6,7 +6,7 @@
 //! Neural Network-Based Object Grasping Control Using a Three-Finger Gripper*.
 //!
 //! Equation numbers in the documentation are the paper's. Where gripcore departs from the
-//! printed paper (the errata of the design document) a switch keeps the printed variant
+//! printed paper (the errata, `docs/design.md` section 3) a switch keeps the printed variant
 //! runnable.
 //!
 //! ## Layout: the block diagram (Fig. 2 of the paper)

@@ -1,5 +1,5 @@
 //! The one schema of gripcore: what a user writes ([`Config`], section by section as in
-//! the TOML layout of DESIGN.md section 5), every field's name, default, unit, rule and
+//! the TOML layout of docs/design.md section 7), every field's name, default, unit, rule and
 //! description ([`schema()`]), and [`Config::validate`], which checks every rule once and
 //! gives each block its own validated parameters ([`Params`]).
 //!

@@ -1,4 +1,4 @@
-//! The sections of the configuration (DESIGN.md section 5), each field written once: its
+//! The sections of the configuration (docs/design.md section 7), each field written once: its
 //! type, default, unit, rule and description. The defaults are the paper's values
 //! (Section IV) and gripcore's documented choices where the paper is silent.
 

@@ -30,7 +30,8 @@ impl<T: Real> Errors<T> {
 }
 
 /// The nonlinear dynamics of the filtered error system (3.13), with the friction sign of
-/// DESIGN.md: `f(h) = -F - M a_d + M Lambda e'`, so that `M r' = f(h) + tau - lambda - tau_d`.
+/// `docs/design.md` section 2.4: `f(h) = -F - M a_d + M Lambda e'`, so that
+/// `M r' = f(h) + tau - lambda - tau_d`.
 #[inline]
 pub fn f_of_h<T: Real>(
     friction: &Vec6<T>,
