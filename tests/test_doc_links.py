@@ -159,28 +159,53 @@ def test_named_paths_reads_spans_tokens_and_not_prose():
                                  "docs/x"}
 
 
+def _switches(text: str):
+    """``(field, words)`` for every ``section.field`` a code span names in ``text``: its words
+    are the quoted ones in the same span (`f = "a" | "b"`) or in the word spans right after
+    it on its line (`f`: `"a"`, `"b"`, the form a table cell can hold)."""
+    for line in text.splitlines():
+        current = None
+        for span in re.findall(r"`([^`]+)`", line):
+            word = re.fullmatch(r'"([^"]+)"', span)
+            if word and current is not None:
+                current[1].append(word.group(1))
+                continue
+            if current is not None:
+                yield current
+                current = None
+            m = re.fullmatch(r"(\w+\.\w+)(?:\s*=\s*(.*))?", span)
+            if m:
+                current = (m.group(1), re.findall(r'"([^"]+)"', m.group(2) or ""))
+        if current is not None:
+            yield current
+
+
 def test_the_switches_of_the_design_are_the_schemas():
     from gripcore.config import SCHEMA
 
     fields = {f["path"]: f for f in SCHEMA}
     sections = {f["section"] for f in SCHEMA}
     text = re.sub(r"```.*?```", "", (ROOT / "docs" / "design.md").read_text(encoding="utf-8"),
-                  flags=re.S).replace("\\|", "|")
-    named = 0
-    for span in re.findall(r"`([^`\n]+)`", text):
-        m = re.fullmatch(r"(\w+)\.(\w+)(?:\s*=\s*(.*))?", span)
-        if not m or m.group(1) not in sections:
+                  flags=re.S)
+    named = words = 0
+    for path, said in _switches(text):
+        if path.split(".")[0] not in sections:
             continue
-        path = f"{m.group(1)}.{m.group(2)}"
         named += 1
         if path in PLANNED_FIELDS:
             assert path not in fields, f"{path} is in the schema now: drop it from PLANNED_FIELDS"
             continue
         assert path in fields, f"docs/design.md names {path!r}, which the schema does not have"
-        for word in re.findall(r'"([^"]+)"', m.group(3) or ""):
-            if (path, word) in PLANNED_WORDS:
-                continue
-            assert word in (fields[path]["words"] or ()), f"{path} has no word {word!r}"
-    assert named >= 15
+        for word in said:
+            words += 1
+            if (path, word) not in PLANNED_WORDS:
+                assert word in (fields[path]["words"] or ()), f"{path} has no word {word!r}"
+    assert named >= 15 and words >= 15, (named, words)
     for k in range(1, 13):
         assert re.search(rf"^\| E{k} \|", text, flags=re.M), f"erratum E{k} has no row"
+
+
+def test_switches_reads_both_forms():
+    line = 'a `force.gate`: `"contact"`, `"off"` and `sim.mode = "sampled" | "x"`; `q` `"y"`'
+    assert list(_switches(line)) == [("force.gate", ["contact", "off"]),
+                                     ("sim.mode", ["sampled", "x"])]
