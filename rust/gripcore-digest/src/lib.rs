@@ -10,17 +10,27 @@
 //! `libm`'s: about 7 % of arguments differ by an ulp).
 #![no_std]
 #![forbid(unsafe_code)]
+#![allow(clippy::new_without_default)]
 use gripcore::control::critic::{Basis, Squash};
 use gripcore::control::law::WithController;
 use gripcore::control::{Controller, ControllerKind};
 use gripcore::sim::{ClosedLoop, Mode, Step};
 use gripcore::{Config, Params};
 
+pub mod firmware;
+pub use firmware::firmware_digest;
+
 /// FNV-1a (64-bit) over the bits of every sample's state, torque parts and weights' norm.
-struct Digest(u64);
+pub struct Digest(pub u64);
 
 impl Digest {
-    fn add(&mut self, x: f64) {
+    /// FNV-1a's offset basis.
+    pub fn new() -> Self {
+        Digest(0xcbf2_9ce4_8422_2325)
+    }
+
+    /// One more value: its 8 bytes, little-endian.
+    pub fn add(&mut self, x: f64) {
         for byte in x.to_bits().to_le_bytes() {
             self.0 = (self.0 ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
         }
@@ -46,7 +56,7 @@ impl WithController for Run<'_> {
 /// The default config with a 2 s path and a 3 s run: every law, both modes, and the critic
 /// with the sigmoid basis and the tanh squash, which reach `exp` and `tanh` at every stage.
 pub fn digest() -> u64 {
-    let mut d = Digest(0xcbf2_9ce4_8422_2325);
+    let mut d = Digest::new();
     let kinds = [
         ControllerKind::Pd,
         ControllerKind::Pid,
