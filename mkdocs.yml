@@ -6,6 +6,7 @@ theme:
   name: readthedocs
 nav:
   - Home: index.md
+  - Installing: install.md
   - Using gripcore: usage.md
   - Presets and open values: presets.md
   - The reproduction: reproduction.md
@@ -13,6 +14,7 @@ nav:
   - API reference:
       - Python: api.md
       - Rust core: rust.md
+      - Embedding in C: embedding-c.md
 markdown_extensions:
   - admonition
   - toc:
