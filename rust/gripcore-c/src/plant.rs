@@ -103,7 +103,7 @@ pub unsafe extern "C" fn gripcore_plant_step(
         // SAFETY: 6 readable doubles (the caller's contract).
         let tau =
             Vector6::from_column_slice(unsafe { core::slice::from_raw_parts(tau, GRIPCORE_AXES) });
-        if !(dt.is_finite() && dt > 0.0) || !tau.iter().all(|x| x.is_finite()) {
+        if !(dt.is_finite() && dt > 0.0 && tau.iter().all(|x| x.is_finite())) {
             return GripcoreStatus::InvalidArgument;
         }
         plant.step(&tau, dt);
