@@ -8,6 +8,7 @@ fn main() {
     let crate_dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
     println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=cbindgen.toml");
+    println!("cargo:rerun-if-changed=include/gripcore.h");
     let config = match cbindgen::Config::from_file(Path::new(&crate_dir).join("cbindgen.toml")) {
         Ok(c) => c,
         Err(e) => {
