@@ -6,7 +6,7 @@ use super::geometry::default_contact_points;
 use super::schema::section;
 use super::schema::Rule::{AtLeast, Finite, NonNegative, Positive};
 use crate::control::critic::{
-    default_design_matrix, Basis, DesignMatrix, SlopeOf, Squash, ZSource,
+    default_design_matrix, Basis, DesignMatrix, RhoSign, SlopeOf, Squash, ZSource,
 };
 use crate::control::{ControllerKind, ForceGate};
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
@@ -95,6 +95,8 @@ section! {
         rho_leak: f64 = 0.0; "1/s", NonNegative, "critic: leakage of the auxiliary critic signal, rho' = (3.29) - rho_leak rho (0: as printed, unbounded, erratum E10)"
         slope_of: SlopeOf = SlopeOf::Hbar; "", Finite, "critic: argument of sigma' in (3.26), (3.28), (3.29): hbar = B h as printed there, or r as (3.33) differentiates R (erratum E11)"
         bias: f64 = 0.0; "", Finite, "critic: a constant input appended to the NN basis, phi = [phi(h), bias], with its own learned weights (0: none, as printed)"
+        rho_sign: RhoSign = RhoSign::AsPrinted; "", Finite, "critic: sign of rho' (3.29): as printed, -P sigma'(hbar) M^-1 Kv r, or proof, +P sigma'(hbar) M^-1 Kv r, the sign the cancellation in (3.37) needs (erratum E12)"
+        input_scale: f64 = 1.0; "s/m", Positive, "critic: scale of the NN input, phi(input_scale h) (1: as printed); the normalized reading sets it to the path's duration over its longest travel, so v, v_d and e' are of order 1"
     }
 }
 

@@ -280,6 +280,8 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
                 rho_leak: k.rho_leak,
                 slope_of: k.slope_of,
                 bias: k.bias,
+                rho_sign: k.rho_sign,
+                input_scale: k.input_scale,
                 observer,
             },
             mass,

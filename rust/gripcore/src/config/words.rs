@@ -2,7 +2,7 @@
 //! schema [`Value`], and `Display` / `FromStr` by word.
 
 use super::schema::{FieldMut, FieldRef, Kind, Value, Word};
-use crate::control::critic::{Basis, SlopeOf, Squash, ZSource};
+use crate::control::critic::{Basis, RhoSign, SlopeOf, Squash, ZSource};
 use crate::control::{ControllerKind, ForceGate};
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;
@@ -68,6 +68,7 @@ words! {
     Basis { "identity" => Identity, "tanh" => Tanh, "sigmoid" => Sigmoid }
     Squash { "logistic" => Logistic, "centered" => Centered, "tanh" => Tanh }
     SlopeOf { "hbar" => Hbar, "r" => R }
+    RhoSign { "as-printed" => AsPrinted, "proof" => Proof }
     ZSource { "true" => True, "observer" => Observer, "zero" => Zero }
     DisturbanceKind { "none" => None, "constant" => Constant, "sine" => Sine, "noise" => Noise }
     Mode { "continuous" => Continuous, "sampled" => Sampled }

@@ -33,7 +33,7 @@ use crate::{Real, Vec6};
 use nalgebra::{SMatrix, SVector};
 
 pub use super::critic_state::CriticState;
-pub use super::squash::{logistic, logistic_slope, Basis, SlopeOf, Squash};
+pub use super::squash::{logistic, logistic_slope, Basis, RhoSign, SlopeOf, Squash};
 pub use super::weight_stages::CriticStage;
 
 /// Width of the NN input `h = [v, v_d, e', z_hat]`.
@@ -92,6 +92,10 @@ pub struct CriticParams<T: Real = f64> {
     pub slope_of: SlopeOf,
     /// The constant bias input of the NN (0: none).
     pub bias: T,
+    /// The sign of `rho'` (E12).
+    pub rho_sign: RhoSign,
+    /// The scale of the NN's input, `phi(input_scale h)` (1: as printed).
+    pub input_scale: T,
     /// Observer used when `z_source` is `Observer`.
     pub observer: LugreObserver<T>,
 }
@@ -113,6 +117,8 @@ impl<T: Real> CriticParams<T> {
             rho_leak: c(self.rho_leak),
             slope_of: self.slope_of,
             bias: c(self.bias),
+            rho_sign: self.rho_sign,
+            input_scale: c(self.input_scale),
             observer: self.observer.cast(),
         }
     }
@@ -193,12 +199,19 @@ impl<T: Real> Critic<T> {
         h.fixed_rows_mut::<6>(6).copy_from(&sp.desired.v);
         h.fixed_rows_mut::<6>(12).copy_from(&err.e_dot);
         h.fixed_rows_mut::<6>(18).copy_from(&z_hat);
-        // phi(h) (3.21); the identity basis reads h itself, not a copy.
+        // phi(h) (3.21) of the scaled input; the identity basis reads h itself, not a copy.
+        let scaled;
+        let h_in = if cp.input_scale == T::one() {
+            &h
+        } else {
+            scaled = h * cp.input_scale;
+            &scaled
+        };
         let squashed;
         let phi = match cp.basis {
-            Basis::Identity => &h,
+            Basis::Identity => h_in,
             basis => {
-                squashed = basis.apply(&h);
+                squashed = basis.apply(h_in);
                 &squashed
             }
         };
@@ -235,6 +248,9 @@ impl<T: Real> Critic<T> {
             .component_mul(&self.inv_mass)
             .component_mul(&self.gains.kv)
             .component_mul(&err.r); // (3.29)
+        if cp.rho_sign == RhoSign::Proof {
+            rho_dot = -rho_dot; // E12: the sign (3.37) needs
+        }
         if cp.rho_leak != T::zero() {
             rho_dot -= x.rho * cp.rho_leak; // E10
         }
@@ -554,6 +570,40 @@ mod tests {
         let (_, rate) = c.evaluate(&x, &m, &truth, &sp);
         let want = -0.25 * c.inv_mass[0] * 20.0 * r - 2.0 * 0.3;
         assert!((rate.rho[0] - want).abs() < 1e-15);
+    }
+
+    /// E12: the proof's sign flips the (3.29) term and leaves the leakage; the input
+    /// scale multiplies h in phi only (identity basis: W^T phi and W' scale by it).
+    #[test]
+    fn rho_sign_and_input_scale() {
+        let (mut m, truth, sp) = at_rest();
+        m.q = Vector6::repeat(-0.01); // r = -0.05, hbar = v = 0: sigma' = 1/4
+        m.v = Vector6::repeat(0.002);
+        let mut cfg = Config::default();
+        cfg.controller.rho_leak = 2.0;
+        let rates = |cfg: &Config| {
+            let c = cfg.validate().unwrap().controller().critic();
+            let mut x = c.initial_state();
+            x.rho = Vector6::repeat(0.3);
+            x.w = Weights::from_fn(|i, j| 0.01 * (i as f64 - j as f64));
+            let (cmd, rate) = c.evaluate(&x, &m, &truth, &sp);
+            (cmd, rate, c.inv_mass[0])
+        };
+        let (cmd1, printed, inv_m) = rates(&cfg);
+        cfg.controller.rho_sign = RhoSign::Proof;
+        let (cmd2, proof, _) = rates(&cfg);
+        let r = -0.05 + 0.002;
+        let slope = logistic_slope(0.002);
+        let term = slope * inv_m * 20.0 * r;
+        assert!((printed.rho[0] - (-term - 0.6)).abs() < 1e-15);
+        assert!((proof.rho[0] - (term - 0.6)).abs() < 1e-15);
+        assert_eq!(cmd1.tau, cmd2.tau);
+        cfg.controller.input_scale = 3.0;
+        let (cmd3, scaled, _) = rates(&cfg);
+        assert!((cmd3.nn - cmd2.nn * 3.0).amax() < 1e-15);
+        let rate_w = scaled.w + Weights::from_fn(|i, j| 0.01 * (i as f64 - j as f64)) * 10.0;
+        let base_w = proof.w + Weights::from_fn(|i, j| 0.01 * (i as f64 - j as f64)) * 10.0;
+        assert!((rate_w - base_w * 3.0).amax() < 1e-12);
     }
 
     /// The bias input: f_hat gains w0 bias and w0 learns Gamma bias s - kappa Gamma w0;

@@ -97,6 +97,17 @@ pub enum SlopeOf {
     R,
 }
 
+/// The sign of the critic signal's update `rho'` (erratum E12).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RhoSign {
+    /// `rho' = -P sigma'(hbar) M^-1 Kv r`, as (3.29) prints it: chosen to cancel the term
+    /// of (3.38), whose sign is flipped against (3.37).
+    AsPrinted,
+    /// `rho' = +P sigma'(hbar) M^-1 Kv r`: the sign that cancels
+    /// `R^T P sigma'(hbar) [-M^-1 Kv r]` of (3.37), as the proof needs.
+    Proof,
+}
+
 /// The logistic sigmoid `sigma(x) = 1 / (1 + exp(-x))` of (3.20).
 #[inline]
 pub fn logistic<T: Real>(x: T) -> T {

@@ -166,7 +166,9 @@ fn basis_scale(p: &Params) -> f64 {
         Friction::None => Vector6::zeros(),
     };
     let basis = p.controller().critic.basis;
+    let scale = p.controller().critic.input_scale;
     let sq = |x: f64| {
+        let x = scale * x;
         let y = match basis {
             Basis::Identity => x,
             Basis::Tanh => libm::tanh(x),
