@@ -4,10 +4,11 @@ and the job runner runs each config once and reports divergence per run."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import gripcore
-from gripcore.paper import diagnosis, readings, search
+from gripcore.paper import claims, diagnosis, findings, readings, search
 from gripcore.paper.jobs import Job, run_jobs
 
 pytestmark = pytest.mark.filterwarnings("ignore::gripcore.GripcoreWarning")
@@ -55,3 +56,49 @@ def test_run_jobs_runs_identical_configs_once_and_keeps_divergence():
     assert out["a"].result is out["b"].result and out["b"].seconds == 0.0
     assert out["c"].result is None and "diverged" in (out["c"].diverged or "").lower()
     assert early and "a" in early[0]
+
+
+def test_progress_is_a_bar_on_a_terminal_and_one_line_per_part_in_a_log(capsys):
+    cfg = gripcore.presets.paper_case1("pd").replace("sim.t_end", 0.2)
+    jobs = [Job("a", "first part", cfg), Job("b", "first part", cfg.replace("sim.t_end", 0.3)),
+            Job("c", "second part", cfg.replace("sim.t_end", 0.4))]
+    run_jobs(jobs, threads=1, progress=True, tty=False)
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 2 and "first part: 2 runs" in "".join(lines) and "second part: 1 runs" in "".join(lines)
+    run_jobs(jobs, threads=1, progress=False, tty=False)
+    assert capsys.readouterr().err == ""
+
+
+def test_the_friction_reading_is_stiff_swapped_and_light_with_integral_action_beside_the_critic():
+    r = next(x for x in readings.READINGS if x.name == "friction")
+    cfg = readings.config("case2", "critic, integral action", r)
+    f, c = cfg.friction, cfg.controller
+    assert (float(np.max(f.sigma0)), float(np.max(f.fs)), float(np.max(f.fc))) == (1e4, 0.17, 0.02)
+    assert diagnosis.mass(cfg) == 1.0 and c.kind == "critic" and c.kappa == 0.0 and c.bias == 1.0
+    assert readings.config("case1", "pid, Ki = 100", r).controller.kind == "pid"
+    assert float(readings.config("case2", "pd", readings.READINGS[0]).sim.t_end) == readings.LONG_HORIZON
+    assert float(readings.config("case1", "pd", readings.READINGS[0]).sim.t_end) == 12.0
+
+
+def test_closest_ranks_by_the_critics_own_claims_only():
+    from gripcore.paper.claims import Claim
+    from gripcore.paper.report import closest
+
+    def cl(**v):
+        return [Claim(k, "", "", v.get(k, "not reproduced")) for k, _, _ in claims.SPECS]
+    # "unit" wins on PD's failures (C3, C5) but loses on the critic's own claims.
+    verdicts = {"reflected": cl(C1a="reproduced", C4="reproduced"),
+                "unit": cl(C1a="reproduced", C3="reproduced", C5="reproduced")}
+    assert closest(verdicts) == "reflected"
+    verdicts["unit"] = cl(C1a="reproduced", C4="reproduced", C2="on the edge")
+    assert closest(verdicts) == "unit"
+
+
+def test_the_tuning_hook_renders_a_result_table_or_says_not_run():
+    pd = pytest.importorskip("pandas")
+    rows = [{"controller": "pd", "seed": 0, "held_out": 0.123456}, {"controller": "critic", "seed": 1, "held_out": 2.0}]
+    for table in (rows, pd.DataFrame(rows)):
+        lines = findings.tuning_table(table)
+        assert lines[0] == "| controller | seed | held_out |" and lines[2] == "| pd | 0 | 0.1235 |"
+    assert any("Not yet run" in line for line in findings.tuning_lines(None))
+    assert "| critic | 1 | 2 |" in findings.tuning_lines(rows)

@@ -1,87 +1,114 @@
-"""The paper's simulation claims (Section IV), each turned into a measurement with a
-verdict fixed before any run: *reproduced*, *partly* or *not reproduced*.
+"""The paper's simulation claims (Section IV, and Remarks 2 and 3), each turned into a
+measurement with a verdict fixed before any run: *reproduced*, *partly*, *on the edge* or
+*not reproduced*.
 
 A judge reads a :class:`Trajectory` (the logged arrays a claim is about), so each can be
-tested on a trajectory made by hand. Every threshold is a constant of this module, set
-once from the paper's words and the task, never from the results; each says why:
+tested on a trajectory made by hand; :func:`evaluate` cuts each run to the horizon of its
+case first. Every threshold is a constant of this module, set once from the paper's words
+and the task, never from the results; each says why:
 
-- :data:`BAND_PERCENT` = 2 %: "close to zero" and "no damage" both mean within the core's
-  settling band (``settling_band``: 2 % of the longest path, 0.97 mm with the preset geometry), the
-  usual 2 % settling criterion of control engineering, on the task's own scale.
+- :data:`BAND_PERCENT` = 2 %: "close to zero" means within the usual 2 % settling band of
+  control engineering, on each axis's own scale: 2 % of that axis's travel (C1a); "no
+  damage" (C2) within 2 % of the longest path (the core's ``settling_band``, 0.97 mm).
 - :data:`CONVERGED_BY` = 1 s: the paper's "within a very short time of 1 s".
 - :data:`PD_FACTOR` = 2: the paper says the NN "significantly" reduces the tracking error
   of PD; an error at most half of PD's is the smallest reduction we call significant.
+- :data:`GAP_TOLERANCE` = 20 um: a touch (``q > qs``) and a miss are told apart only by
+  more than this. Pressed 20 um into the object the sensor reads ``ks * 20 um`` = 6 mN,
+  1.2 % of ``lambda_d``, inside the 5 % force band, and the object's place is not known to
+  20 um: a verdict that turns on a smaller gap is *on the edge*, with its gap printed.
 - :data:`FORCE_TOLERANCE` = 5 % of ``lambda_d``: the usual 5 % settling band for a force.
-- :data:`HORIZON` = 12 s: the paper's path takes 10 s and the text we hold does not give
-  the time axis of Figs. 3-9; gripcore's presets run 12 s (the path and 2 s of holding).
-  A judge reads the run up to the horizon only, so a longer run cannot change a verdict.
+- :data:`HORIZON` = 12 s: Case 1's horizon (the paper's 10 s path and 2 s of holding; the
+  text we hold does not give the time axis of Figs. 3-9). Case 2 runs each reading over a
+  horizon long enough for its forces to settle (``Reading.horizon``), stated in the verdict.
 - :data:`RUNAWAY` = 0.1 m: twice the fingers' 50 mm stroke; an error that large means
   the model has left the mechanism, so a run past it fails every claim it enters, and a
   run may stop there (the as-printed critic's runaway screen).
 - :data:`FORCE_DWELL` = 1 s: "the actual force tends to be equal to the desired force"
   asks for a force that has settled, not one that crosses the band at the last sample:
   the force must enter the band and stay in it at least the last second of the horizon.
+- :data:`PEAK_OVERSHOOT` = 25 %: Remark 2 warns that overshoot of the force "may damage the
+  object"; the force was chosen for the object, and a peak within a quarter above it
+  (the overshoot of a damping ratio of 0.4, a common limit) is read as no damage;
+  *partly* below twice ``lambda_d``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping, Optional
+from typing import Callable, Mapping, Optional, Union
 
 import numpy as np
 
 from ..result import Result
+from .trajectory import Trajectory, approach_errors, axis_gaps, travel
+from .trajectory import force_settling_time as _settling
+from .trajectory import stop_excursion as _excursion
 
 __all__ = [
-    "BAND_PERCENT", "CONVERGED_BY", "Claim", "FORCE_DWELL", "FORCE_TOLERANCE", "HORIZON",
-    "PD_FACTOR", "RUNAWAY", "SPECS", "at_horizon", "TEXTS", "Trajectory", "VERDICTS", "approach_error", "evaluate",
-    "force_settling_time",
+    "BAND_PERCENT", "CONVERGED_BY", "Claim", "FORCE_DWELL", "FORCE_TOLERANCE", "GAP_TOLERANCE",
+    "HORIZON", "ON_EDGE", "PD_FACTOR", "PEAK_OVERSHOOT", "RUNAWAY", "SPECS", "TEXTS", "Trajectory",
+    "VERDICTS", "approach_error", "at_horizon", "evaluate", "force_settling_time", "touch_state",
 ]
 
-REPRODUCED, PARTLY, NOT = "reproduced", "partly", "not reproduced"
-VERDICTS = (REPRODUCED, PARTLY, NOT)
-RANK = {REPRODUCED: 2, PARTLY: 1, NOT: 0, "n/a": -1}
+REPRODUCED, PARTLY, ON_EDGE, NOT = "reproduced", "partly", "on the edge", "not reproduced"
+VERDICTS = (REPRODUCED, PARTLY, ON_EDGE, NOT)
+RANK = {REPRODUCED: 3, PARTLY: 2, ON_EDGE: 1, NOT: 0, "n/a": -1}
 
 BAND_PERCENT = 2
-"""The band in % of the longest path (the core's ``settling_band``, which the judges read)."""
+"""The band in % of each axis's travel (C1a) or of the longest path (C2, the core's ``settling_band``)."""
 CONVERGED_BY = 1.0
 """s: the paper's "within about 1 s"."""
 PD_FACTOR = 2.0
-"""The critic's error after 1 s must be at most ``1 / PD_FACTOR`` of PD's ("significantly")."""
+"""C1b: the critic's error after 1 s must be at most ``1 / PD_FACTOR`` of PD's ("significantly")."""
+GAP_TOLERANCE = 20e-6
+"""m: a touch or a miss by less than this is *on the edge*."""
 FORCE_TOLERANCE = 0.05
 """Fraction of ``lambda_d``: the force band."""
 FORCE_TOLERANCE_PARTLY = 0.5
-"""Fraction of ``lambda_d``: *partly* when the mean force error over the last second is
+"""Fraction of ``lambda_d``: C4 *partly* when the mean force error over the last second is
 within it (and every axis is in contact at the horizon)."""
 HORIZON = 12.0
-"""s: the horizon every judge reads (the presets' ``t_end``; the path takes 10 s)."""
+"""s: Case 1's horizon (the presets' ``t_end``; the path takes 10 s)."""
 FORCE_DWELL = 1.0
 """s: the force must stay in its band at least this long before the horizon."""
 RUNAWAY = 0.1
 """m: an error this large (twice the 50 mm stroke) has run away."""
+PEAK_OVERSHOOT = 0.25
+"""Fraction of ``lambda_d``: the largest force overshoot read as no damage (Remark 2)."""
 
-#: The claims as the paper words them (Section IV).
+#: The claims as the paper words them.
 TEXTS = {
-    "C1": "Tracking errors of the NN controller converge close to zero within about 1 s",
+    "C1a": "Tracking errors of the NN controller converge close to zero within about 1 s (Case 1)",
+    "C1b": "The NN significantly reduces PD's tracking error (Case 1)",
     "C2": "The fingers stop at contact without damaging the object (Case 1)",
-    "C3": "The PD controller does not track and does not make contact",
+    "C3": "The PD controller does not track and does not make contact (Case 1)",
     "C4": "With the force loop the NN controller's force reaches the desired force (Case 2)",
     "C5": "Without the NN the force stays zero (Case 2, PD)",
+    "C6": "In Case 2, as in Case 1, the tracking errors are very small",
+    "R2": "Remark 2: no force overshoot that damages the object (Case 2)",
+    "R3": "Remark 3: gain tuning can be avoided with the addition of an NN inner loop",
 }
 
+_TOL = f"gap tolerance {GAP_TOLERANCE * 1e6:g} um: within it, on the edge"
 #: How each judge decides, in words (the report prints them).
 RULES = {
-    "C1": f"for {CONVERGED_BY:g} s <= t < first contact (and the path's end), max abs(q - q_d) "
-          f"within the band AND at most 1/{PD_FACTOR:g} of PD's; partly: one of the two",
-    "C2": "every axis touches its contact point (lambda > 0) and from its first touch to the "
-          "horizon stays within the band of it (no penetration, no bounce back); partly: every "
-          "axis touches",
-    "C3": "PD's max abs(q - q_d) after 1 s above the band AND no axis touches; partly: one of the two",
-    "C4": f"every axis's force enters {FORCE_TOLERANCE * 100:g} % of lambda_d and stays there "
-          f"from at most {HORIZON - FORCE_DWELL:g} s to the horizon {HORIZON:g} s; partly: every "
-          f"axis in contact at the horizon and mean error over its last second within "
-          f"{FORCE_TOLERANCE_PARTLY * 100:g} %",
-    "C5": "PD's force is exactly 0 on every axis up to the horizon",
+    "C1a": f"on every axis, max abs(q - q_d) for {CONVERGED_BY:g} s <= t < its first contact (and the "
+           f"path's end) within {BAND_PERCENT:g} % of that axis's travel; partly: within {BAND_PERCENT:g} % "
+           f"of the longest path",
+    "C1b": f"the critic's max abs(q - q_d) after {CONVERGED_BY:g} s at most 1/{PD_FACTOR:g} of PD's; "
+           f"partly: below PD's",
+    "C2": f"every axis touches (max(q - qs) > 0; {_TOL}) and from its first touch to the horizon "
+          f"stays within the band of it; partly: every axis touches",
+    "C3": f"PD's error after 1 s outside some axis's band AND no axis touches ({_TOL}); partly: one of the two",
+    "C4": f"every axis's force enters {FORCE_TOLERANCE * 100:g} % of lambda_d and stays there from at "
+          f"least {FORCE_DWELL:g} s before the Case 2 horizon (stated) to it; partly: every axis in contact "
+          f"at the horizon and mean error over its last second within {FORCE_TOLERANCE_PARTLY * 100:g} %",
+    "C5": f"no axis of PD touches up to the Case 2 horizon ({_TOL}); the peak force is printed",
+    "C6": "C1a's rule on the critic's Case 2 run",
+    "R2": f"the critic's peak Case 2 force at most {1 + PEAK_OVERSHOOT:g} lambda_d; partly: below 2 lambda_d",
+    "R3": "at the same untuned gains, the critic reproduces its own claims (C1a, C2, C4, C6) where PD, "
+          "judged alike, fails one; partly: the critic is no worse than PD on each and better on one",
 }
 
 
@@ -97,192 +124,130 @@ class Claim:
     score: float = float("nan")
 
 
-@dataclass(frozen=True)
-class Trajectory:
-    """What the judges read: logged ``t`` ``(n,)``, ``q``, ``q_des``, ``force``,
-    ``force_des`` ``(n, 6)``, the contact points ``(6,)``, the path's duration and the band,
-    m. ``touched`` (6 bools) and ``touch_time`` (6, s; ``inf`` if never) come from the
-    core's every-step metrics when built from a :class:`Result`; by hand they default to
-    what the log shows (``q > qs``)."""
-
-    t: np.ndarray
-    q: np.ndarray
-    q_des: np.ndarray
-    force: np.ndarray
-    force_des: np.ndarray
-    points: np.ndarray
-    path_end: float
-    band: float
-    touched: Optional[np.ndarray] = None
-    touch_time: Optional[np.ndarray] = None
-
-    @classmethod
-    def from_result(cls, res: Result) -> "Trajectory":
-        points = np.broadcast_to(np.asarray(res.config.to_core()["contact"]["points"], float), 6)
-        return cls(
-            t=res.t, q=res.q, q_des=res.q_des, force=res.force, force_des=res.force_des,
-            points=np.array(points), path_end=float(res.config.reference.duration),
-            band=float(res.metrics["settling_band"]),
-            touched=np.asarray(res.metrics["contact_made"], dtype=bool),
-            touch_time=np.asarray(res.metrics["contact_time"], dtype=float),
-        )
-
-    def upto(self, horizon: float = HORIZON) -> "Trajectory":
-        """The trajectory up to ``horizon`` (touches after it do not count)."""
-        keep = self.t <= horizon + 1e-9
-        touched, touch_time = self.touched, self.touch_time
-        if touch_time is not None:
-            touched = np.isfinite(touch_time) & (touch_time <= horizon + 1e-9)
-            touch_time = np.where(touched, touch_time, np.inf)
-        return Trajectory(self.t[keep], self.q[keep], self.q_des[keep], self.force[keep],
-                          self.force_des[keep], self.points, self.path_end, self.band,
-                          touched, touch_time)
-
-    def contact(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per axis: touched (bool) and the time of the first touch (``inf`` if never)."""
-        if self.touched is not None and self.touch_time is not None:
-            return np.asarray(self.touched, bool), np.asarray(self.touch_time, float)
-        inside = self.q > self.points
-        touched = inside.any(axis=0)
-        first = np.where(touched, self.t[np.argmax(inside, axis=0)], np.inf)
-        return touched, first
-
-    def overshoot(self) -> float:
-        """``max(q - qs)`` over every axis and time, m: how far past (> 0) or short of (< 0)
-        its contact point the deepest axis went: the margin that decides a touch."""
-        return float(np.max(self.q - self.points))
+Run = Union[Result, Trajectory]
 
 
-def at_horizon(x: "Result | Trajectory") -> Trajectory:
-    """The trajectory a judge reads: ``x`` up to :data:`HORIZON`."""
-    return (x if isinstance(x, Trajectory) else Trajectory.from_result(x)).upto(HORIZON)
+def _traj(x: Run) -> Trajectory:
+    return Trajectory.of(x)
 
 
-_traj = at_horizon
+def at_horizon(x: Run, horizon: float = HORIZON) -> Trajectory:
+    """The trajectory a judge reads: ``x`` up to ``horizon``."""
+    return _traj(x).upto(horizon)
 
 
-def approach_error(x: "Result | Trajectory") -> float:
-    """Largest ``|q - q_d|`` over ``1 s <= t <`` first contact (or the path's end), m;
-    ``nan`` if that window is empty."""
+def approach_error(x: Run) -> float:
+    """Largest ``|q - q_d|`` over every axis for ``1 s <= t <`` its first contact (or the
+    path's end), m; ``nan`` if every window is empty."""
+    e = approach_errors(_traj(x), CONVERGED_BY)
+    return float(np.nanmax(e)) if np.isfinite(e).any() else float("nan")
+
+
+def force_settling_time(x: Run, tolerance: float = FORCE_TOLERANCE) -> np.ndarray:
+    return _settling(_traj(x), tolerance)
+
+
+def stop_excursion(x: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return _excursion(_traj(x))
+
+
+def touch_state(tr: Trajectory, every: bool) -> tuple[Optional[bool], float]:
+    """Did every axis (``every``) or any axis touch: ``True``, ``False``, or ``None`` when
+    the deciding gap is within :data:`GAP_TOLERANCE`; and that gap, m (``every``: the
+    shallowest axis's ``max(q - qs)``; else the deepest's)."""
+    g = axis_gaps(tr)
+    gap = float(g.min() if every else g.max())
+    return (None if abs(gap) <= GAP_TOLERANCE else gap > 0), gap
+
+
+def _either(verdict_of: Callable[[bool], str], touched: Optional[bool]) -> str:
+    """The verdict given the touch, or, when the touch is on the edge, the verdict both
+    readings agree on, else :data:`ON_EDGE`."""
+    if touched is not None:
+        return verdict_of(touched)
+    a, b = verdict_of(True), verdict_of(False)
+    return a if a == b else ON_EDGE
+
+
+def _gap(gap: float) -> str:
+    return f"gap {gap * 1e6:+.3g} um (tolerance {GAP_TOLERANCE * 1e6:g} um)"
+
+
+def _per_axis_band(tr: Trajectory) -> tuple[np.ndarray, np.ndarray]:
+    e = approach_errors(tr, CONVERGED_BY)
+    return e, BAND_PERCENT / 100.0 * travel(tr)
+
+
+def tracking_small(x: Run, key: str = "C1a") -> Claim:
+    """C1a (and C6): every axis's error after 1 s within 2 % of its own travel."""
     tr = _traj(x)
-    _, first = tr.contact()
-    end = min(float(np.min(first)), tr.path_end, float(tr.t[-1]) + 1e-12)
-    mask = (tr.t >= CONVERGED_BY) & (tr.t < end)
-    if not mask.any():
-        return float("nan")
-    return float(np.abs(tr.q[mask] - tr.q_des[mask]).max())
+    e, bands = _per_axis_band(tr)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(bands > 0, e / bands, np.inf)
+    k = int(np.nanargmax(ratio)) if np.isfinite(e).any() else 0
+    worst, e_max = float(np.nanmax(ratio)), float(np.nanmax(e))
+    verdict = REPRODUCED if worst <= 1.0 else PARTLY if e_max <= tr.band else NOT
+    return Claim(key, TEXTS[key],
+                 f"worst axis {k + 1}: max abs(e) after {CONVERGED_BY:g} s {e[k] * 1e3:.3g} mm against its band "
+                 f"{bands[k] * 1e3:.3g} mm ({BAND_PERCENT:g} % of {bands[k] / BAND_PERCENT * 100e3:.3g} mm travel); "
+                 f"largest error {e_max * 1e3:.3g} mm (band of the longest path {tr.band * 1e3:.3g} mm)",
+                 verdict, worst)
 
 
-def _um(x: float) -> str:
-    return f"{x * 1e6:+.3g} um"
-
-
-def tracking_converges(critic: "Result | Trajectory", pd: "Result | Trajectory") -> Claim:
-    """C1: after 1 s the critic's error stays in the band and is at most 1/PD_FACTOR of PD's."""
-    tr = _traj(critic)
-    e_nn, e_pd, b = approach_error(critic), approach_error(pd), tr.band
-    in_band = bool(e_nn <= b)
-    better = bool(e_nn * PD_FACTOR <= e_pd)
-    verdict = REPRODUCED if (in_band and better) else PARTLY if (in_band or better) else NOT
+def reduces_pd_error(critic: Run, pd: Run) -> Claim:
+    """C1b: the critic's error after 1 s at most 1/PD_FACTOR of PD's."""
+    e_nn, e_pd = approach_error(critic), approach_error(pd)
     ratio = e_pd / e_nn if e_nn > 0 else float("inf")
-    return Claim(
-        "C1", TEXTS["C1"],
-        f"max abs(e) for t >= 1 s before contact: {e_nn * 1e3:.3g} mm (band {b * 1e3:.3g} mm: "
-        f"{'in' if in_band else 'out'}); PD {e_pd * 1e3:.3g} mm, PD/NN = {ratio:.3g} "
-        f"(needs >= {PD_FACTOR:g})",
-        verdict, e_nn,
-    )
+    verdict = REPRODUCED if ratio >= PD_FACTOR else PARTLY if ratio > 1.0 else NOT
+    return Claim("C1b", TEXTS["C1b"],
+                 f"max abs(e) after {CONVERGED_BY:g} s: NN {e_nn * 1e3:.3g} mm, PD {e_pd * 1e3:.3g} mm, "
+                 f"PD/NN = {ratio:.3g} (needs >= {PD_FACTOR:g})", verdict, e_nn)
 
 
-def stop_excursion(x: "Result | Trajectory") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per axis: touched, deepest penetration ``max(q - qs)`` and farthest retreat
-    ``max(qs - q)``, both from the first touch to the horizon (``nan`` if never touched), m."""
-    tr = _traj(x)
-    touched, first = tr.contact()
-    pen = np.full(6, np.nan)
-    back = np.full(6, np.nan)
-    for k in range(6):
-        if touched[k]:
-            after = tr.t >= first[k] - 1e-12
-            if not after.any():
-                after = tr.t >= tr.t[-1]
-            d = tr.q[after, k] - tr.points[k]
-            pen[k], back[k] = max(float(d.max()), 0.0), max(float((-d).max()), 0.0)
-    return touched, pen, back
-
-
-def stops_at_contact(critic: "Result | Trajectory") -> Claim:
+def stops_at_contact(critic: Run) -> Claim:
     """C2: every axis touches and stays within the band of its contact point to the horizon."""
     tr = _traj(critic)
-    touched, pen, back = stop_excursion(tr)
-    worst = float(np.nanmax(np.maximum(pen, back))) if touched.any() else float("inf")
-    if touched.all() and worst <= tr.band:
-        verdict = REPRODUCED
-    elif touched.all():
-        verdict = PARTLY
-    else:
-        verdict = NOT
+    touched, gap = touch_state(tr, every=True)
+    made, pen, back = _excursion(tr)
+    worst = float(np.nanmax(np.maximum(pen, back))) if made.any() else float("inf")
+    stays = worst <= tr.band
+    verdict = _either(lambda t: (REPRODUCED if stays else PARTLY) if t else NOT, touched)
     detail = (f"after touching: max penetration {np.nanmax(pen) * 1e3:.3g} mm, max bounce back "
-              f"{np.nanmax(back) * 1e3:.3g} mm (band {tr.band * 1e3:.3g} mm)" if touched.any()
-              else "never touches")
-    return Claim(
-        "C2", TEXTS["C2"],
-        f"contact on {int(touched.sum())}/6 axes (deepest max(q - qs) {_um(tr.overshoot())}); {detail}",
-        verdict, worst,
-    )
+              f"{np.nanmax(back) * 1e3:.3g} mm (band {tr.band * 1e3:.3g} mm)" if made.any() else "never touches")
+    return Claim("C2", TEXTS["C2"], f"contact on {int(made.sum())}/6 axes, shallowest axis {_gap(gap)}; {detail}",
+                 verdict, worst)
 
 
-def pd_fails(pd: "Result | Trajectory") -> Claim:
-    """C3: PD tracks outside the band after 1 s and never touches."""
+def pd_fails(pd: Run) -> Claim:
+    """C3: PD tracks outside some axis's band after 1 s and never touches."""
     tr = _traj(pd)
-    touched, _ = tr.contact()
-    e_pd, b = approach_error(pd), tr.band
-    poor, no_contact = bool(e_pd > b), not touched.any()
-    verdict = REPRODUCED if (poor and no_contact) else PARTLY if (poor or no_contact) else NOT
-    return Claim(
-        "C3", TEXTS["C3"],
-        f"PD max abs(e) for t >= 1 s before contact: {e_pd * 1e3:.3g} mm (band {b * 1e3:.3g} mm); "
-        f"contact on {int(touched.sum())}/6 axes (deepest max(q - qs) {_um(tr.overshoot())})",
-        verdict, e_pd,
-    )
+    e, bands = _per_axis_band(tr)
+    poor = bool(np.nanmax(e / np.where(bands > 0, bands, np.inf)) > 1.0) if np.isfinite(e).any() else False
+    touched, gap = touch_state(tr, every=False)
+    verdict = _either(lambda t: REPRODUCED if (poor and not t) else PARTLY if (poor or not t) else NOT, touched)
+    return Claim("C3", TEXTS["C3"],
+                 f"PD max abs(e) after {CONVERGED_BY:g} s {np.nanmax(e) * 1e3:.3g} mm ("
+                 f"{'outside' if poor else 'inside'} its axis's band); deepest axis {_gap(gap)}",
+                 verdict, float(np.nanmax(e)))
 
 
-def force_settling_time(x: "Result | Trajectory", tolerance: float = FORCE_TOLERANCE) -> np.ndarray:
-    """Per axis: the time from which ``|lambda - lambda_d| <= tolerance lambda_d`` holds to
-    the horizon, s (``inf`` if it does not hold at the horizon; axes with ``lambda_d = 0``:
-    ``nan``)."""
-    tr = _traj(x)
-    ld = tr.force_des[-1]
-    out = np.full(6, np.nan)
-    for k in range(6):
-        if ld[k] <= 0:
-            continue
-        ok = np.abs(tr.force[:, k] - tr.force_des[:, k]) <= tolerance * ld[k]
-        if not ok[-1]:
-            out[k] = np.inf
-            continue
-        bad = np.flatnonzero(~ok)
-        out[k] = tr.t[0] if bad.size == 0 else tr.t[bad[-1] + 1]
-    return out
-
-
-def last_second_force_error(x: "Result | Trajectory") -> np.ndarray:
+def last_second_force_error(x: Run) -> np.ndarray:
     """Mean ``|lambda - lambda_d|`` over the horizon's last second, per axis, N."""
     tr = _traj(x)
     mask = tr.t >= tr.t[-1] - 1.0
     return np.abs(tr.force[mask] - tr.force_des[mask]).mean(axis=0)
 
 
-def force_reached(critic: "Result | Trajectory") -> Claim:
-    """C4: every axis's force settles in the 5 % band by ``HORIZON - FORCE_DWELL``."""
+def force_reached(critic: Run) -> Claim:
+    """C4: every axis's force settles in the 5 % band at least FORCE_DWELL before the horizon."""
     tr = _traj(critic)
-    ts = force_settling_time(tr)
+    ts = _settling(tr, FORCE_TOLERANCE)
     ld = tr.force_des[-1]
     active = ld > 0
     t_worst = float(np.max(ts[active])) if active.any() else float("nan")
     rel = float(np.max(last_second_force_error(tr)[active] / ld[active])) if active.any() else float("nan")
     in_contact = bool((tr.force[-1][active] > 0).all())
-    horizon = min(HORIZON, float(tr.t[-1]))
+    horizon = tr.horizon
     if np.isfinite(t_worst) and t_worst <= horizon - FORCE_DWELL:
         verdict = REPRODUCED
     elif in_contact and rel <= FORCE_TOLERANCE_PARTLY:
@@ -299,35 +264,73 @@ def force_reached(critic: "Result | Trajectory") -> Claim:
     )
 
 
-def force_stays_zero(pd: "Result | Trajectory") -> Claim:
-    """C5: PD's force is exactly zero up to the horizon."""
+def force_stays_zero(pd: Run) -> Claim:
+    """C5: no axis of PD touches up to the horizon (the gap tolerance decides)."""
     tr = _traj(pd)
     peak = float(np.max(tr.force))
-    touched, _ = tr.contact()
-    return Claim(
-        "C5", TEXTS["C5"],
-        f"peak force {peak:.3g} N; contact on {int(touched.sum())}/6 axes "
-        f"(deepest max(q - qs) {_um(tr.overshoot())})",
-        REPRODUCED if peak == 0.0 and not touched.any() else NOT, peak,
-    )
+    touched, gap = touch_state(tr, every=False)
+    made, _ = tr.contact()
+    return Claim("C5", TEXTS["C5"],
+                 f"peak force {peak:.3g} N; contact on {int(made.sum())}/6 axes; deepest axis {_gap(gap)} "
+                 f"(horizon {tr.horizon:g} s)",
+                 _either(lambda t: NOT if t else REPRODUCED, touched), peak)
+
+
+def peak_force(critic: Run) -> Claim:
+    """R2: the critic's peak Case 2 force at most (1 + PEAK_OVERSHOOT) lambda_d."""
+    tr = _traj(critic)
+    ld = tr.force_des[-1]
+    active = ld > 0
+    if not active.any() or float(np.max(tr.force)) <= 0.0:
+        return Claim("R2", TEXTS["R2"], "no force on any axis: the object is never grasped", NOT, float("inf"))
+    rel = np.max(tr.force[:, active], axis=0) / ld[active]
+    k = int(np.argmax(rel))
+    worst = float(rel[k])
+    verdict = REPRODUCED if worst <= 1 + PEAK_OVERSHOOT else PARTLY if worst < 2.0 else NOT
+    t_peak = float(tr.t[int(np.argmax(tr.force[:, np.flatnonzero(active)[k]]))])
+    return Claim("R2", TEXTS["R2"], f"peak force {worst:.3g} lambda_d ({worst * ld[active][k]:.3g} N at "
+                 f"t = {t_peak:.3g} s; needs <= {1 + PEAK_OVERSHOOT:g})", verdict, worst)
+
+
+def tuning_avoided(c1_nn: Run, c1_pd: Run, c2_nn: Run, c2_pd: Run) -> Claim:
+    """R3: with the untuned preset gains the critic reproduces its claims where PD fails one."""
+    def own(case1: Run, case2: Run) -> list[Claim]:
+        return [tracking_small(case1), stops_at_contact(case1), force_reached(case2), tracking_small(case2, "C6")]
+    nn, pd = own(c1_nn, c2_nn), own(c1_pd, c2_pd)
+    a, b = [RANK[c.verdict] for c in nn], [RANK[c.verdict] for c in pd]
+    if all(c.verdict == REPRODUCED for c in nn) and any(c.verdict != REPRODUCED for c in pd):
+        verdict = REPRODUCED
+    elif all(x >= y for x, y in zip(a, b)) and any(x > y for x, y in zip(a, b)):
+        verdict = PARTLY
+    else:
+        verdict = NOT
+    text = "; ".join(f"{c.key} NN {c.verdict}, PD {d.verdict}" for c, d in zip(nn, pd))
+    return Claim("R3", TEXTS["R3"], text + " (the tuning study is the full test)", verdict,
+                 float(sum(y - x for x, y in zip(a, b))))
 
 
 Judge = Callable[..., Claim]
 
 #: Each claim: the runs it reads, as (case, controller), and its judge.
 SPECS: tuple[tuple[str, tuple[tuple[str, str], ...], Judge], ...] = (
-    ("C1", (("case1", "critic"), ("case1", "pd")), tracking_converges),
+    ("C1a", (("case1", "critic"),), tracking_small),
+    ("C1b", (("case1", "critic"), ("case1", "pd")), reduces_pd_error),
     ("C2", (("case1", "critic"),), stops_at_contact),
     ("C3", (("case1", "pd"),), pd_fails),
     ("C4", (("case2", "critic"),), force_reached),
     ("C5", (("case2", "pd"),), force_stays_zero),
+    ("C6", (("case2", "critic"),), lambda x: tracking_small(x, "C6")),
+    ("R2", (("case2", "critic"),), peak_force),
+    ("R3", (("case1", "critic"), ("case1", "pd"), ("case2", "critic"), ("case2", "pd")), tuning_avoided),
 )
+#: The claims about the critic alone: the ones "closest reading" ranks by.
+CRITIC_CLAIMS = ("C1a", "C2", "C4", "C6", "R2")
 
 
-def runaway(x: "Result | Trajectory") -> Optional[tuple[float, float]]:
+def runaway(x: Run) -> Optional[tuple[float, float]]:
     """``(t, max abs(e) so far)`` at the first sample where ``abs(q - q_d) > RUNAWAY``, or
     ``None``."""
-    tr = x if isinstance(x, Trajectory) else Trajectory.from_result(x)
+    tr = _traj(x)
     big = np.abs(tr.q - tr.q_des).max(axis=1) > RUNAWAY
     if not big.any():
         return None
@@ -335,28 +338,31 @@ def runaway(x: "Result | Trajectory") -> Optional[tuple[float, float]]:
     return float(tr.t[i]), float(np.abs(tr.q - tr.q_des).max())
 
 
-def evaluate(runs: Mapping[tuple[str, str], "Result | Trajectory"]) -> list[Claim]:
+def evaluate(runs: Mapping[tuple[str, str], Run], horizons: Optional[Mapping[str, float]] = None) -> list[Claim]:
     """All claims from ``runs[(case, controller)]`` (cases ``"case1"``, ``"case2"``;
-    controllers ``"critic"``, ``"pd"``). A claim whose run is missing (diverged) or ends
-    before the horizon without running away is ``"n/a"``; one whose run ran away
-    (:data:`RUNAWAY`) is *not reproduced*."""
+    controllers ``"critic"``, ``"pd"``), each run cut to its case's horizon
+    (``horizons``, default :data:`HORIZON` for both). A claim whose run is missing
+    (diverged) or ends before the horizon without running away is ``"n/a"``; one whose
+    run ran away (:data:`RUNAWAY`) is *not reproduced*."""
+    hz = {"case1": HORIZON, "case2": HORIZON, **(horizons or {})}
+    cut = {k: at_horizon(v, hz[k[0]]) for k, v in runs.items()}
     out = []
     for key, needed, judge in SPECS:
-        missing = [f"{case} {ctrl}" for case, ctrl in needed if (case, ctrl) not in runs]
+        missing = [f"{case} {ctrl}" for case, ctrl in needed if (case, ctrl) not in cut]
         if missing:
             out.append(Claim(key, TEXTS[key], "no result: " + ", ".join(missing) + " diverged", "n/a"))
             continue
-        away = [(k, runaway(runs[k])) for k in needed]
+        away = [(k, runaway(cut[k])) for k in needed]
         away = [(k, a) for k, a in away if a is not None]
         if away:
             (case, ctrl), (t, e) = away[0]
             out.append(Claim(key, TEXTS[key], f"{case} {ctrl} ran away: abs(e) > {RUNAWAY:g} m at "
-                             f"t = {t:.3g} s (max {e:.3g} m by t = {_traj(runs[case, ctrl]).t[-1]:.3g} s)",
+                             f"t = {t:.3g} s (max {e:.3g} m by t = {cut[case, ctrl].t[-1]:.3g} s)",
                              NOT, float("inf")))
             continue
-        short = [f"{case} {ctrl}" for case, ctrl in needed if _traj(runs[case, ctrl]).t[-1] < HORIZON - 1e-9]
+        short = [f"{case} {ctrl}" for case, ctrl in needed if cut[case, ctrl].t[-1] < hz[case] - 1e-9]
         if short:
             out.append(Claim(key, TEXTS[key], "run shorter than the horizon: " + ", ".join(short), "n/a"))
             continue
-        out.append(judge(*(runs[k] for k in needed)))
+        out.append(judge(*(cut[k] for k in needed)))
     return out

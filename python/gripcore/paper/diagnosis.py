@@ -51,6 +51,7 @@ CHANGES = (
     ("K = 0", {"controller.K": 0.0}, "no robust term"),
     ("Gamma = 0", {"controller.Gamma": 0.0}, "no NN learning (W stays 0)"),
     ("P = 0", {"controller.P": 0.0}, "no critic signal (R = 0)"),
+    ("rho_sign = proof", {"controller.rho_sign": "proof"}, "E12: rho' with the sign (3.37) needs"),
 )
 
 
@@ -131,7 +132,7 @@ def mechanism(d: "Diagnosis") -> str:
         return "The printed critic does not run away within the screen."
     m = mass(screen_config({}))
     needs = [a for a in ("Gamma = 0", "P = 0") if away.get(a) is False]
-    keeps = [a for a in ("K = 0", "squash = centered", "rho_leak = 5", "slope_of = r", "bias = 1") if away.get(a)]
+    keeps = [a for a in ("K = 0", "squash = centered", "rho_leak = 5", "slope_of = r", "bias = 1", "rho_sign = proof") if away.get(a)]
     text = ""
     if len(needs) == 2:
         text = (f"The runaway needs both the NN's learning and the critic signal (Gamma = 0 or P = 0 stops "
@@ -254,12 +255,13 @@ def analyse(outcomes: Mapping[str, Outcome], reading_runs: Mapping[str, Mapping[
             r1 = outcomes.get(f"search/{name}/{lab}/case1")
             r2 = outcomes.get(f"search/{name}/{lab}/case2")
             if r1 is None or r2 is None or r1.result is None or r2.result is None:
-                d.e11.append([name, lab, "diverged", "", "", ""])
+                d.e11.append([name, lab, "diverged", "", "", "", ""])
                 continue
             cl = {c.key: c for c in _claims.evaluate({("case1", "critic"): r1.result, ("case1", "pd"): runs["case1", "pd"],
-                                                      ("case2", "critic"): r2.result, ("case2", "pd"): runs["case2", "pd"]})}
-            d.e11.append([name, lab, cl["C1"].verdict, cl["C2"].verdict, cl["C4"].verdict,
-                          cl["C1"].measured.split(";")[0]])
+                                                      ("case2", "critic"): r2.result, ("case2", "pd"): runs["case2", "pd"]},
+                                                     {"case2": float(r2.result.t[-1])})}
+            d.e11.append([name, lab, cl["C1a"].verdict, cl["C1b"].verdict, cl["C2"].verdict, cl["C4"].verdict,
+                          cl["C1b"].measured])
     return d
 
 
@@ -280,6 +282,11 @@ def report_lines(d: Diagnosis) -> list[str]:
              "| E11 | (3.33) differentiates `R` with `sigma'(r)`; (3.26), (3.28), (3.29) use `sigma'(hbar)`; the proof's "
              "cancellation needs them equal, and no `B` makes `hbar = r` (`h` holds no `e`) | `sigma'(hbar)`, `B` selecting `v` | "
              "`controller.slope_of` = `hbar` \\| `r` | switch table |",
+             "| E12 | (3.37) carries `R^T P sigma' [-M^-1 Kv r + ...]`; (3.38) rewrites it with the opposite sign, and "
+             "(3.29) was chosen to cancel the rewritten one: the cancellation (3.37) needs is `rho' = + P sigma'(hbar) "
+             "M^-1 Kv r`, so the windup of E10 is inherited from a sign slip. (3.38) also prints `sigma(hbar)` for "
+             "`sigma'(hbar)` and `+ v` for `+ r` (typos) | as printed | `controller.rho_sign` = `as-printed` \\| `proof` | "
+             "one-change screen; sensitivity table |",
              "| - | the identity basis `phi(h) = h` has no constant term: `f_hat = 0` whenever `h = 0` | no bias | "
              "`controller.bias` (0: none) | switch table |",
              ""]
@@ -319,7 +326,7 @@ def report_lines(d: Diagnosis) -> list[str]:
     lines += ["", "### E11 and the bias input: one switch at a time", "",
               "Each switch alone (the search's single-change runs) against the printed critic's verdicts in "
               "the readings table:", ""]
-    lines += _table(["reading", "switch", "C1", "C2", "C4", "C1 measured"], d.e11)
+    lines += _table(["reading", "switch", "C1a", "C1b", "C2", "C4", "C1b measured"], d.e11)
     lines += [""]
     return lines
 

@@ -1,4 +1,4 @@
-"""The runs of ``gripcore reproduce``, in parallel, with a progress bar on stderr.
+"""The runs of ``gripcore reproduce``, in parallel, with a progress bar on a terminal.
 
 Every run is a :class:`Job`: a name (what the bar shows), the part of the report it
 belongs to, and its config. :func:`run_jobs` runs them on a thread pool (the core
@@ -57,30 +57,39 @@ def _key(cfg: Config) -> str:
 
 
 class _Bar:
-    """tqdm.auto on stderr if installed, else one line per finished run."""
+    """On a terminal, tqdm.auto on stderr (if installed); elsewhere (a log file) one line
+    per stage: a part of the report, printed when its last run finishes."""
 
-    def __init__(self, total: int, desc: str, enabled: bool) -> None:
-        self.total, self.done, self.enabled = total, 0, enabled
+    def __init__(self, parts: Sequence[str], desc: str, enabled: bool, tty: Optional[bool] = None) -> None:
+        self.total, self.done, self.enabled = len(parts), 0, enabled
+        self.left: dict[str, int] = {}
+        for p in parts:
+            self.left[p] = self.left.get(p, 0) + 1
+        self.runs = dict(self.left)
+        self.start = time.perf_counter()
         self.bar: Any = None
-        if enabled:
+        self.tty = sys.stderr.isatty() if tty is None else tty
+        if enabled and self.tty:
             try:
                 from tqdm.auto import tqdm
             except ImportError:  # pragma: no cover - tqdm is in the test and sweep extras
                 tqdm = None
             if tqdm is not None:
-                self.bar = tqdm(total=total, desc=desc, unit="run", file=sys.stderr,
+                self.bar = tqdm(total=self.total, desc=desc, unit="run", file=sys.stderr,
                                 dynamic_ncols=True, leave=True)
 
     def running(self, names: Iterable[str]) -> None:
         if self.bar is not None:
             self.bar.set_postfix_str(", ".join(sorted(names))[:80] or "-", refresh=True)
 
-    def finished(self, name: str) -> None:
+    def finished(self, name: str, part: str) -> None:
         self.done += 1
+        self.left[part] -= 1
         if self.bar is not None:
             self.bar.update(1)
-        elif self.enabled:
-            print(f"[{self.done}/{self.total}] {name}", file=sys.stderr, flush=True)
+        elif self.enabled and self.left[part] == 0:
+            print(f"[{self.done}/{self.total}] {part}: {self.runs[part]} runs done at "
+                  f"{time.perf_counter() - self.start:.1f} s", file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -90,8 +99,10 @@ class _Bar:
 def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool = True,
              desc: str = "reproduce", run: Callable[[Config], Result] = simulate,
              early: Sequence[str] = (), on_early: Optional[Callable[[dict[str, Outcome]], None]] = None,
-             ) -> dict[str, Outcome]:
+             tty: Optional[bool] = None) -> dict[str, Outcome]:
     """Run ``jobs`` on ``threads`` workers (default: every core); ``name -> Outcome``.
+    ``progress``: a bar if stderr is a terminal (``tty``: None asks it), else one line per
+    finished part.
 
     The jobs named in ``early`` run first; once they are done ``on_early`` is called with
     the outcomes so far, in the calling thread, while the pool goes on with the rest (the
@@ -104,7 +115,7 @@ def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool 
         groups.setdefault(_key(j.cfg), []).append(j)
     first = set(early)
     unique = sorted(groups.values(), key=lambda g: (not any(j.name in first for j in g), -cost(g[0].cfg)))
-    bar = _Bar(len(unique), desc, progress)
+    bar = _Bar([g[0].part for g in unique], desc, progress, tty)
     lock = threading.Lock()
     running: set[str] = set()
 
@@ -121,7 +132,7 @@ def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool 
         seconds = time.perf_counter() - start
         with lock:
             running.discard(label)
-            bar.finished(label)
+            bar.finished(label, group[0].part)
             bar.running(running)
         return group, res, div, seconds
 

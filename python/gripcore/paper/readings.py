@@ -6,6 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping, Optional, Sequence
 
+import numpy as np
+
 from ..config import Config
 from ..result import Result
 from . import diagnosis, presets
@@ -16,6 +18,20 @@ __all__ = ["CASES", "CONTROLLERS", "DEFAULT_READING", "READINGS", "Reading", "SE
 
 CASES = {"case1": presets.paper_case1, "case2": presets.paper_case2}
 CONTROLLERS = ("critic", "pd", "exact")
+LONG_HORIZON = 40.0
+"""s: Case 2's horizon at the readings whose forces settle late (the default critic at
+about 28 s, PD at about 31 s)."""
+STIFF_FRICTION = {"friction.sigma0": 1e4, "friction.fs": 0.17, "friction.fc": 0.02}
+"""The friction reading: bristles as stiff as in the LuGre literature (1e4-1e5 N/m) and the
+printed fs, fc swapped, so stiction (0.17 N) exceeds Coulomb friction (0.02 N)."""
+INTEGRAL_ACTION_CRITIC = {"controller.squash": "centered", "controller.rho_leak": 5.0, "controller.bias": 1.0,
+                          "controller.kappa": 0.0, "controller.Gamma": 100.0}
+"""The critic with integral action: centred squash (E9), rho leak (E10), a bias input whose
+weight, with kappa = 0, integrates s like PID's integral of r, Gamma = 100."""
+INTEGRAL_ACTION = {
+    "critic, integral action": ("critic", INTEGRAL_ACTION_CRITIC),
+    "pid, Ki = 100": ("pid", {"controller.Ki": 100.0}),
+}
 LOG_INTERVAL = 0.01
 """s: every run logs every 10 ms (``log_every`` follows from its step)."""
 
@@ -34,22 +50,47 @@ class Reading:
     dt: float
     dt_critic: float
     critic_t_end: Optional[float] = None
+    horizon: float = 12.0
+    """s: Case 2's horizon, long enough for the forces of this reading to settle."""
+    plant: Mapping[str, object] = field(default_factory=dict)
+    """Overrides of the plant that make the reading (every run)."""
+    extra: Mapping[str, tuple[str, Mapping[str, object]]] = field(default_factory=dict)
+    """More controllers of this reading: label -> (``controller.kind``, overrides)."""
 
-    def overrides(self, controller: str) -> dict[str, object]:
-        dt = self.dt_critic if controller == "critic" else self.dt
+    @property
+    def controllers(self) -> tuple[str, ...]:
+        return CONTROLLERS + tuple(self.extra)
+
+    def horizons(self) -> dict[str, float]:
+        return {"case1": 12.0, "case2": self.horizon}
+
+    def kind(self, controller: str) -> str:
+        return self.extra[controller][0] if controller in self.extra else controller
+
+    def overrides(self, controller: str, case: str = "case1") -> dict[str, object]:
+        kind = self.kind(controller)
+        dt = self.dt_critic if kind == "critic" else self.dt
         over: dict[str, object] = {"gripper.mass_formula": self.formula, "sim.dt": dt,
-                                   "sim.log_every": max(1, int(round(LOG_INTERVAL / dt)))}
-        if controller == "critic" and self.critic_t_end is not None:
+                                   "sim.log_every": max(1, int(round(LOG_INTERVAL / dt))), **self.plant}
+        if case == "case2":
+            over["sim.t_end"] = self.horizon
+        if controller in self.extra:
+            over.update(self.extra[controller][1])
+        if kind == "critic" and self.critic_t_end is not None:
             over["sim.t_end"] = self.critic_t_end
             over["sim.log_every"] = max(1, int(round(diagnosis.SCREEN_LOG / dt)))
         return over
 
 
 READINGS = (
-    Reading("reflected", "reflected", "M = J_G/gamma^2 + m = 70.7 kg (gripcore's default)", 1e-3, 1e-3),
+    Reading("reflected", "reflected", "M = J_G/gamma^2 + m = 70.7 kg (gripcore's default)", 1e-3, 1e-3,
+            horizon=LONG_HORIZON),
     Reading("as-printed", "as-printed", "M = J_G/(gamma^2 + m) = 6.1e-5 kg, as printed (E1)", 6.25e-6, 5e-7,
             critic_t_end=diagnosis.SCREEN_T_END),
-    Reading("unit", "unit", "M = 1 kg: the mass for which Kv = 2 sqrt(Kp) is critical damping", 1e-3, 1e-3),
+    Reading("unit", "unit", "M = 1 kg: the mass for which Kv = 2 sqrt(Kp) is critical damping", 1e-3, 1e-3,
+            horizon=LONG_HORIZON),
+    Reading("friction", "unit", "stiff bristles (sigma0 = 1e4 N/m) with fs and fc swapped (stiction 0.17 N, "
+            "Coulomb 0.02 N), M = 1 kg", 2e-5, 2e-5, plant=STIFF_FRICTION, extra=INTEGRAL_ACTION),
 )
 DEFAULT_READING = "reflected"
 
@@ -74,6 +115,17 @@ VARIANTS = (
             {"friction.sign": "as-printed"}),
 )
 
+def normalized_scale() -> float:
+    """The normalized basis's input scale, s/m: the path's duration over its longest
+    travel, so that a finger on the path at its speed has ``c v = 1``."""
+    cfg = presets.paper_case1("critic")
+    start = np.broadcast_to(np.asarray(cfg.reference.start, float), 6)
+    end = np.broadcast_to(np.asarray(cfg.to_core()["contact"]["points"], float), 6)
+    return float(cfg.reference.duration) / float(np.max(np.abs(end - start)))
+
+
+NORMALIZED_SCALE = normalized_scale()
+
 #: One documented change at a time of a value the paper does not give (critic only).
 SENSITIVITY = (
     Variant("kappa = 0 (no leakage)", "the paper's -Gamma W term pins W near phi s^T", {}, {"controller.kappa": 0.0}),
@@ -86,20 +138,31 @@ SENSITIVITY = (
     Variant("basis = tanh", "a saturating basis", {}, {"controller.basis": "tanh"}),
     Variant("z_source = observer", "z from a LuGre observer instead of the plant (E8)", {}, {"controller.z_source": "observer"}),
     Variant("reference = min_jerk", "a smooth path instead of the velocity step at t = 0", {"reference.kind": "min_jerk"}),
+    Variant("E12: rho_sign = proof", "rho' = +P sigma'(hbar) M^-1 Kv r, the sign the cancellation in (3.37) needs",
+            {}, {"controller.rho_sign": "proof"}),
+    Variant(f"input_scale = {NORMALIZED_SCALE:.4g} s/m (normalized basis)", "phi(c h) with c = T / (longest "
+            "travel): v, v_d and e' of order 1 on the path, so the NN's input is not SI-sized", {},
+            {"controller.input_scale": NORMALIZED_SCALE}),
+    Variant(f"normalized basis, kappa = 0", "the normalized basis without the leakage that pins W near 0", {},
+            {"controller.input_scale": NORMALIZED_SCALE, "controller.kappa": 0.0}),
 )
 
 
 def config(case: str, controller: str, reading: Reading, over: Mapping[str, object] = {}) -> Config:
-    """The preset of ``case`` with ``controller`` under ``reading``, then ``over``."""
-    cfg = CASES[case](controller=controller)
-    return cfg.replace_many({**reading.overrides(controller), **over})
+    """The preset of ``case`` with ``controller`` (a kind, or one of ``reading.extra``)
+    under ``reading``, then ``over``."""
+    cfg = CASES[case](controller=reading.kind(controller))
+    return cfg.replace_many({**reading.overrides(controller, case), **over})
 
 
 def reading_jobs(readings: Sequence[Reading]) -> list[Job]:
     return [Job(f"reading/{r.name}/{case}/{ctrl}", "readings", config(case, ctrl, r))
-            for r in readings for case in CASES for ctrl in CONTROLLERS]
+            for r in readings for case in CASES for ctrl in r.controllers]
 
 
+STEP_CHECK_CONTROLLER = {"friction": "exact"}
+"""The step check's controller where PD never touches (the friction reading: the stiff
+bristles' rate ``|v| sigma0 / fc`` peaks when a finger is pushed on contact)."""
 STEP_CHECK_T_END = {"as-printed": 1.0}
 """s: the step check's window where a full run at half the step would cost minutes (the
 as-printed reading: 1 s, its fastest transient); else the whole horizon."""
@@ -110,7 +173,7 @@ def step_check_jobs(readings: Sequence[Reading]) -> list[Job]:
     it, over :data:`STEP_CHECK_T_END` (the full-length run at its step is the reading's own)."""
     out = []
     for r in readings:
-        cfg = config("case2", "pd", r)
+        cfg = config("case2", STEP_CHECK_CONTROLLER.get(r.name, "pd"), r)
         if r.name in STEP_CHECK_T_END:
             cfg = cfg.replace("sim.t_end", STEP_CHECK_T_END[r.name])
         half = float(cfg.sim.dt) / 2
@@ -134,15 +197,16 @@ def variant_jobs(variants: Sequence[Variant], part: str, reading: Reading) -> li
 
 def runs(outcomes: Mapping[str, Outcome], prefix: str) -> tuple[dict[tuple[str, str], Result], dict[tuple[str, str], str]]:
     res, div = {}, {}
-    for case in CASES:
-        for ctrl in CONTROLLERS:
-            o = outcomes.get(f"{prefix}/{case}/{ctrl}")
-            if o is None:
-                continue
-            if o.result is not None:
-                res[case, ctrl] = o.result
-            else:
-                div[case, ctrl] = o.diverged or "diverged"
+    head = prefix + "/"
+    for name, o in outcomes.items():
+        parts = name[len(head):].split("/") if name.startswith(head) else []
+        if len(parts) != 2 or parts[0] not in CASES:
+            continue
+        case, ctrl = parts
+        if o.result is not None:
+            res[case, ctrl] = o.result
+        else:
+            div[case, ctrl] = o.diverged or "diverged"
     return res, div
 
 

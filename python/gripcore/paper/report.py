@@ -14,10 +14,10 @@ from .._atomic import atomic_file
 from ..config import Config
 from ..result import Result
 from . import claims as _claims
-from . import diagnosis, presets, search
+from . import diagnosis, findings, presets, search
 from .jobs import Outcome
-from .readings import (CASES, CONTROLLERS, DEFAULT_READING, READINGS, SENSITIVITY, VARIANTS, Reading,
-                       Variant, config)
+from .readings import (CASES, DEFAULT_READING, READINGS, SENSITIVITY, VARIANTS, Reading, Variant,
+                       config)
 from .readings import runs as _runs
 
 __all__ = ["Report", "closest", "readme_section", "update_readme", "write_report"]
@@ -37,10 +37,11 @@ def table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     return "\n".join(lines)
 
 
-def metrics_table(results: Mapping[tuple[str, str], Result], diverged: Mapping[tuple[str, str], str]) -> str:
+def metrics_table(results: Mapping[tuple[str, str], Result], diverged: Mapping[tuple[str, str], str],
+                  controllers: Sequence[str]) -> str:
     rows = []
     for case in CASES:
-        for ctrl in CONTROLLERS:
+        for ctrl in controllers:
             if (case, ctrl) in diverged:
                 rows.append([case, ctrl, "diverged: " + diverged[case, ctrl]] + [""] * 8)
                 continue
@@ -53,6 +54,7 @@ def metrics_table(results: Mapping[tuple[str, str], Result], diverged: Mapping[t
             ts = _claims.force_settling_time(r)
             rows.append([
                 case, ctrl, f"{r.t[-1]:.3g}" + (" (runaway screen)" if r.t[-1] < _claims.HORIZON - 1e-9 else ""),
+                f"{r.force.max():.3g}",
                 f"{float(r.config.sim.dt):g}",
                 _mm(m["rms_tracking_error"]), _mm(_claims.approach_error(r)),
                 f"{int(made.sum())}/6" + (f" ({ct[made].min():.2f}-{ct[made].max():.2f} s)" if made.any() else ""),
@@ -61,7 +63,7 @@ def metrics_table(results: Mapping[tuple[str, str], Result], diverged: Mapping[t
                 f"{np.abs(r.tau_parts['nn']).max():.3g}",
                 f"{np.abs(r.tau_parts['pd']).max():.3g}",
             ])
-    return table(["case", "controller", "t_end [s]", "dt [s]", "rms e [mm]", "max e after 1 s, approach [mm]",
+    return table(["case", "controller", "t_end [s]", "peak force [N]", "dt [s]", "rms e [mm]", "max e after 1 s, approach [mm]",
                   "contact", "max(q - qs) [um]", "force in 5 % from [s]", "max abs NN torque [N]",
                   "max abs PD torque [N]"], rows)
 
@@ -71,13 +73,15 @@ def claims_table(cl: Sequence[_claims.Claim]) -> str:
 
 
 def closest(verdicts: Mapping[str, Sequence[_claims.Claim]]) -> str:
-    """The reading whose verdicts come closest to the paper: most reproduced, then most
-    partly; ties go to the earlier reading."""
-    def score(name: str) -> tuple[int, int, int]:
-        cl = verdicts[name]
-        order = [r.name for r in READINGS]
-        return (sum(c.verdict == _claims.REPRODUCED for c in cl),
-                sum(c.verdict == _claims.PARTLY for c in cl), -order.index(name))
+    """The reading whose critic comes closest to the paper, by the critic's own claims
+    (:data:`claims.CRITIC_CLAIMS`; PD's failures do not count): most reproduced, then most
+    partly, then most on the edge; ties go to the earlier reading."""
+    order = [r.name for r in READINGS]
+
+    def score(name: str) -> tuple[int, int, int, int]:
+        cl = [c for c in verdicts[name] if c.key in _claims.CRITIC_CLAIMS]
+        return (sum(c.verdict == _claims.REPRODUCED for c in cl), sum(c.verdict == _claims.PARTLY for c in cl),
+                sum(c.verdict == _claims.ON_EDGE for c in cl), -order.index(name) if name in order else 0)
     return max(verdicts, key=score)
 
 
@@ -93,8 +97,9 @@ def open_values_table(cfg: Config) -> str:
         ["kappa", f"{c.kappa:g}", "leakage (the paper's -Gamma W)"],
         ["basis", c.basis, "phi"],
         ["z_source", c.z_source, "z in h"],
-        ["squash, rho_leak, slope_of, bias", f"{c.squash}, {c.rho_leak:g}, {c.slope_of}, {c.bias:g}",
-         "the critic's open choices, as printed (E9-E11, no bias input)"],
+        ["squash, rho_leak, slope_of, bias, rho_sign, input_scale",
+         f"{c.squash}, {c.rho_leak:g}, {c.slope_of}, {c.bias:g}, {c.rho_sign}, {c.input_scale:g}",
+         "the critic's open choices, as printed (E9-E12, no bias input, SI-sized NN input)"],
         ["lambda_d (Case 2)", f"{presets.paper_case2().force.desired}", "desired force, N"],
         ["contact points", ", ".join(f"{q * 1e3:.2f}" for q in np.broadcast_to(cfg.contact.points, 6)) + " mm", "geometry"],
         ["start", f"{cfg.reference.start}", "fingers at rest at q = 0"],
@@ -123,7 +128,7 @@ def step_table(readings: Sequence[Reading], outcomes: Mapping[str, Outcome]) -> 
             diff = f"{a.t[-1]:.3g} s: max abs dq {dq * 1e9:.3g} nm, max abs d lambda {df:.2g} N"
         rows.append([r.name, f"{r.dt:g} (limit {lim:.2g})", f"{r.dt_critic:g} (limit {lim_c:.2g})", diff])
     return table(["reading", "dt PD, exact [s] (RK4 limit of the fastest pole)", "dt critic [s]",
-                  "PD Case 2 at dt vs dt/2, over the first"], rows)
+                  "Case 2 at dt vs dt/2 (PD; exact at `friction`), over the first"], rows)
 
 
 def sensitivity_table(rows_in: Sequence[tuple[Variant, Mapping[tuple[str, str], Result]]],
@@ -163,15 +168,21 @@ class Report:
     cpu: dict[str, float]
     figures: dict[str, list[Path]]
     threads: int
+    tuned: Any = None
+    """A ``gripcore.compare_tuned`` result table, once the study is wired (None: not run)."""
+
+
+COLUMNS = {"C1a": "C1a tracking", "C1b": "C1b vs PD", "C2": "C2 stops, no damage", "C3": "C3 PD fails",
+           "C4": "C4 force reached", "C5": "C5 PD force zero", "C6": "C6 Case 2 tracking",
+           "R2": "R2 peak force", "R3": "R3 no tuning"}
 
 
 def _verdict_matrix(rep: Report) -> str:
     rows = []
     for r in rep.readings:
         cl = rep.verdicts[r.name]
-        rows.append([f"{r.name}: {r.text}"] + [c.verdict for c in cl])
-    return table(["reading", "C1 tracking", "C2 stops, no damage", "C3 PD fails", "C4 force reached",
-                  "C5 PD force zero"], rows)
+        rows.append([f"`{r.name}`"] + [c.verdict for c in cl])
+    return table(["reading"] + [COLUMNS[k] for k, _, _ in _claims.SPECS], rows)
 
 
 def write_report(rep: Report, out: Path) -> str:
@@ -184,24 +195,30 @@ def write_report(rep: Report, out: Path) -> str:
         "`gripcore/paper/claims.py` before any run.",
         "",
         f"Case 1: object contact, force loop off. Case 2: grasping, force loop on contact. "
-        f"Horizon {_claims.HORIZON:g} s, path {cfg.reference.duration:g} s, continuous RK4.",
+        f"Case 1 horizon {_claims.HORIZON:g} s; Case 2 horizon per reading ("
+        + ", ".join(f"`{r.name}` {r.horizon:g} s" for r in rep.readings) + f"); path {cfg.reference.duration:g} s, "
+        "continuous RK4.",
         "",
     ]
     if rep.quick:
-        parts += ["**Quick run**: the as-printed reading, its diagnosis and the search beyond the "
-                  "paper were skipped (`gripcore reproduce` runs them).", ""]
+        parts += ["**Quick run**: the as-printed and friction readings, the diagnosis and the search beyond "
+                  "the paper were skipped (`gripcore reproduce` runs them).", ""]
     parts += [
         "## How the claims are judged",
         "",
         judges_table(),
         "",
-        f"Band: {_claims.BAND_PERCENT:g} % of the longest path; C1 factor over PD: {_claims.PD_FACTOR:g}; "
-        f"force tolerance {_claims.FORCE_TOLERANCE:.0%} of lambda_d; horizon {_claims.HORIZON:g} s, force held "
+        f"Band: {_claims.BAND_PERCENT:g} % of each axis's travel (C1a, C3, C6) or of the longest path (C2); C1b "
+        f"factor over PD: {_claims.PD_FACTOR:g}; touch gap tolerance {_claims.GAP_TOLERANCE * 1e6:g} um (a verdict "
+        f"that turns on a smaller gap is *on the edge*); force tolerance {_claims.FORCE_TOLERANCE:.0%} of "
+        f"lambda_d; peak force at most {1 + _claims.PEAK_OVERSHOOT:g} lambda_d; force held "
         f"at least {_claims.FORCE_DWELL:g} s; a run whose error exceeds {_claims.RUNAWAY:g} m has run away "
         f"(the fingers' stroke is 50 mm) and fails every claim it enters. The reason for each is in "
         f"`claims.py`.",
         "",
-        "## Verdicts per reading of the mass",
+        "## Verdicts per reading",
+        "",
+        "\n".join(f"- `{r.name}`: {r.text}" for r in rep.readings),
         "",
         _verdict_matrix(rep),
         "",
@@ -217,19 +234,25 @@ def write_report(rep: Report, out: Path) -> str:
     for r in rep.readings:
         res, div = _runs(rep.outcomes, f"reading/{r.name}")
         parts += [f"### Reading `{r.name}`: {r.text}", "", claims_table(rep.verdicts[r.name]), "",
-                  metrics_table(res, div), ""]
+                  metrics_table(res, div, r.controllers), ""]
+    for r in rep.readings:
+        if r.extra:
+            parts += findings.friction_lines(r, rep.outcomes)
+    parts += findings.tuning_lines(rep.tuned)
     if rep.diag is not None:
         parts += diagnosis.report_lines(rep.diag)
     if rep.found is not None:
         parts += search.report_lines(rep.found)
     default = _runs(rep.outcomes, f"reading/{DEFAULT_READING}")[0]
+    parts += findings.facts_lines(default, rep.outcomes)
     parts += ["## The E2 variant and the values the paper leaves open (default reading)", "",
               open_values_table(cfg), ""]
     rows = []
+    hz = next(r for r in READINGS if r.name == DEFAULT_READING).horizons()
     for v in VARIANTS:
         runs = _runs(rep.outcomes, f"variant/{v.label}")[0]
-        rows.append([v.label] + [c.verdict for c in _claims.evaluate(runs)])
-    parts += [table(["variant", "C1", "C2", "C3", "C4", "C5"], rows), ""]
+        rows.append([v.label] + [c.verdict for c in _claims.evaluate(runs, hz)])
+    parts += [table(["variant"] + [k for k, _, _ in _claims.SPECS], rows), ""]
     sens = [(v, _runs(rep.outcomes, f"sensitivity/{v.label}")[0]) for v in SENSITIVITY]
     parts += ["Each row changes one value of the critic (PD and exact unchanged).", "",
               sensitivity_table(sens, default), ""]
@@ -254,34 +277,41 @@ def readme_section(rep: Report) -> str:
         "<!-- generated by `gripcore reproduce --readme README.md`: edit the generator "
         "(python/gripcore/paper/reproduce.py), not this text -->",
         "",
-        "`gripcore reproduce` judges the paper's simulation claims against thresholds fixed in "
-        "`python/gripcore/paper/claims.py`, each with its reason: the band is "
-        f"{_claims.BAND_PERCENT:g} % of the longest path (0.97 mm); C1 asks the error after "
-        f"{_claims.CONVERGED_BY:g} s to stay in the band *and* be at most 1/{_claims.PD_FACTOR:g} of PD's; "
-        "C2 asks every finger to touch and then stay within the band of its contact point; C4 asks "
-        f"the force to enter {_claims.FORCE_TOLERANCE:.0%} of lambda_d and stay there for the last "
-        f"{_claims.FORCE_DWELL:g} s of the {_claims.HORIZON:g} s horizon.",
+        "`gripcore reproduce` judges the paper's simulation claims (and Remarks 2 and 3) against "
+        "thresholds fixed in `python/gripcore/paper/claims.py`, each with its reason: C1a asks every "
+        f"axis's error after {_claims.CONVERGED_BY:g} s to stay within {_claims.BAND_PERCENT:g} % of that axis's "
+        f"travel, C1b asks it to be at most 1/{_claims.PD_FACTOR:g} of PD's; a touch or a miss by less than "
+        f"{_claims.GAP_TOLERANCE * 1e6:g} um is *on the edge*, with its gap printed; C4 asks the force to enter "
+        f"{_claims.FORCE_TOLERANCE:.0%} of lambda_d and stay there to a Case 2 horizon long enough for each "
+        f"reading; R2 asks the peak force to stay within {1 + _claims.PEAK_OVERSHOOT:g} lambda_d.",
         "",
-        "Every reading of the mass (3.7a), each with the step its dynamics need:",
+        "Every reading, each with the step its dynamics need: "
+        + "; ".join(f"`{r.name}`: {r.text}" for r in rep.readings) + ".",
         "",
         _verdict_matrix(rep),
         "",
     ]
     for r in rep.readings:
-        seen: list[str] = []
-        for c in rep.verdicts[r.name]:
-            if c.key in ("C1", "C2", "C4", "C5") and c.measured not in seen:
-                seen.append(c.measured)
-        keys = {m: [c.key for c in rep.verdicts[r.name] if c.measured == m] for m in seen}
-        lines.append(f"- `{r.name}`: " + "; ".join(f"{'/'.join(keys[m])}: {m}" for m in seen) + ".")
-    lines += ["", f"No reading reproduces all five claims; closest: `{rep.best}`." if all(
+        shown = [c for c in rep.verdicts[r.name] if c.key in ("C2", "C4", "C5")]
+        lines.append(f"- `{r.name}`: " + "; ".join(f"{c.key}: {c.measured}" for c in shown) + ".")
+    for r in rep.readings:
+        if r.extra:
+            v = findings.friction_verdicts(r, rep.outcomes)
+            n = {k: sum(c.verdict == _claims.REPRODUCED for c in cl) for k, cl in v.items()}
+            lines += ["", f"At the `{r.name}` reading, claims reproduced out of {len(_claims.SPECS)}: "
+                      + ", ".join(f"{k} {x}" for k, x in n.items())
+                      + ". The contrast it reproduces is integral action against none, not learning."]
+    lines += ["", f"No reading reproduces every claim; closest (by the critic's own claims): `{rep.best}`." if all(
         any(c.verdict != _claims.REPRODUCED for c in cl) for cl in rep.verdicts.values()) else
         f"Closest: `{rep.best}`.", ""]
     if rep.diag is not None:
         lines += diagnosis.summary_lines(rep.diag) + [""]
     if rep.found is not None:
         lines += search.summary_lines(rep.found) + [""]
-    lines += ["The report (`report.md`) has every number, the errata rows with their runs, and the "
+    if rep.tuned is None:
+        lines += ["The fair tuning study (PD, PID and the critic each tuned with an equal budget) is not yet "
+                  "run; R3 judges the untuned preset gains only.", ""]
+    lines += ["The report (`report.md`) has every number, the errata rows (E1-E12) with their runs, and the "
               "figures of the default reading and of the closest one.",
               "<!-- --8<-- [end:reproduces] -->", ""]
     return "\n".join(lines)

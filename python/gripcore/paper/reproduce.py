@@ -30,7 +30,11 @@ from .readings import (DEFAULT_READING, READINGS, SENSITIVITY, VARIANTS, Reading
 from .readings import runs as _runs
 from .report import Report, closest, readme_section, update_readme, write_report
 
-__all__ = ["READINGS", "Reading", "SENSITIVITY", "VARIANTS", "Variant", "main", "readme_section"]
+QUICK_SKIPS = ("as-printed", "friction")
+"""The readings ``--quick`` skips: their steps are microseconds (as printed) or 20 us (the
+stiff bristles)."""
+
+__all__ = ["QUICK_SKIPS", "READINGS", "Reading", "SENSITIVITY", "VARIANTS", "Variant", "main", "readme_section"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -42,16 +46,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     ap.add_argument("--out", default="figures", help="output directory (default: figures)")
     ap.add_argument("--quick", action="store_true",
-                    help="skip the as-printed reading (microsecond steps), its diagnosis and the search")
+                    help="skip the as-printed and friction readings (short steps), the diagnosis and the search")
     ap.add_argument("--threads", type=int, default=None, help="worker threads (default: all cores)")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    ap.add_argument("--no-progress", action="store_true",
+                    help="no progress on stderr (default: a bar on a terminal, else one line per stage)")
     ap.add_argument("--readme", default=None, metavar="PATH",
                     help="also regenerate the 'What reproduces' section of this README")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    readings = [r for r in READINGS if not (args.quick and r.name == "as-printed")]
+    readings = [r for r in READINGS if not (args.quick and r.name in QUICK_SKIPS)]
     default = next(r for r in READINGS if r.name == DEFAULT_READING)
     jobs = reading_jobs(readings)
     jobs += step_check_jobs([r for r in readings if not args.quick])
@@ -76,7 +81,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     cpu: dict[str, float] = {}
     for o in outcomes.values():
         cpu[o.job.part] = cpu.get(o.job.part, 0.0) + o.seconds
-    verdicts = {r.name: _claims.evaluate(_runs(outcomes, f"reading/{r.name}")[0]) for r in readings}
+    verdicts = {r.name: _claims.evaluate(_runs(outcomes, f"reading/{r.name}")[0], r.horizons()) for r in readings}
     best = closest(verdicts)
     diag = None if args.quick else diagnosis.analyse(outcomes, {r.name: _runs(outcomes, f"reading/{r.name}")[0] for r in readings})
     found = None if args.quick else search.analyse(outcomes, READINGS,

@@ -8,13 +8,13 @@ search and its budget, fixed in advance:
   order of size;
 - at the ``reflected`` and ``unit`` readings: the critic in Case 1 and Case 2 over the
   full horizon (60 runs beside the readings' own), PD from the readings;
-- at the ``as-printed`` reading the critic needs 5e-7 s steps (about 200 CPU seconds for
-  one full run), outside the budget: each subset is screened over the first
+- at the ``as-printed`` reading the critic needs 5e-7 s steps (about a minute of CPU for
+  one full run), outside the default budget: each subset is screened over the first
   :data:`diagnosis.SEARCH_SCREEN_T_END` = 25 ms of Case 1 (16 runs), by when the printed
   critic has run past the 50 mm stroke, and a subset that survives the screen is named as
   such, not judged;
-- "beats PD" is :func:`beats_pd`: C1 reproduced (in the band and at most 1/2 of
-  PD's error), and on C2 and C4 the critic reproduced and PD, judged alike, either not
+- "beats PD" is :func:`beats_pd`: C1a and C1b reproduced (in every axis's band and at
+  most 1/2 of PD's error), and on C2 and C4 the critic reproduced and PD, judged alike, either not
   or with a score at least twice the critic's (:func:`compare`); "matches" when
   the critic reproduces C1 and is only as good as PD on C2 or C4.
 
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping, Optional, Sequence
 
 from ..config import Config
 from ..result import Result
@@ -63,7 +63,8 @@ def compare(key: str, nn: _claims.Claim, pd: _claims.Claim, path_end: float = 10
     return "beats" if a * _claims.PD_FACTOR <= b else "matches"
 
 
-def beats_pd(runs: Mapping[tuple[str, str], "Result | _claims.Trajectory"]) -> tuple[str, str]:
+def beats_pd(runs: Mapping[tuple[str, str], "Result | _claims.Trajectory"],
+             horizons: Optional[Mapping[str, float]] = None) -> tuple[str, str]:
     """Beyond the paper: does the critic beat PD on C1, C2 and C4? C1 is itself a
     comparison (in the band and at most 1/PD_FACTOR of PD's error); C2 and C4 by
     :func:`compare`. ``"beats"`` if it beats PD on all three, ``"matches"`` if it
@@ -72,15 +73,20 @@ def beats_pd(runs: Mapping[tuple[str, str], "Result | _claims.Trajectory"]) -> t
     need = [("case1", "critic"), ("case1", "pd"), ("case2", "critic"), ("case2", "pd")]
     if any(k not in runs for k in need):
         return "no", "a run diverged"
+    hz = {"case1": _claims.HORIZON, "case2": _claims.HORIZON, **(horizons or {})}
+    runs = {k: _claims.at_horizon(runs[k], hz[k[0]]) for k in need}
     for k in need:
         a = _claims.runaway(runs[k])
         if a is not None:
             return "no", f"{k[0]} {k[1]} ran away at t = {a[0]:.3g} s"
-        if _claims.at_horizon(runs[k]).t[-1] < _claims.HORIZON - 1e-9:
+        if runs[k].t[-1] < hz[k[0]] - 1e-9:
             return "no", f"{k[0]} {k[1]} shorter than the horizon"
-    c1 = _claims.tracking_converges(runs["case1", "critic"], runs["case1", "pd"])
+    c1a = _claims.tracking_small(runs["case1", "critic"])
+    c1b = _claims.reduces_pd_error(runs["case1", "critic"], runs["case1", "pd"])
+    c1_ok = c1a.verdict == _claims.REPRODUCED and c1b.verdict == _claims.REPRODUCED
     e_pd = _claims.approach_error(runs["case1", "pd"])
-    why = [f"C1 {c1.verdict}, {c1.score * 1e3:.3g} mm (PD {e_pd * 1e3:.3g} mm)"]
+    why = [f"C1a {c1a.verdict}, C1b {c1b.verdict}, {_claims.approach_error(runs['case1', 'critic']) * 1e3:.3g} mm "
+           f"(PD {e_pd * 1e3:.3g} mm)"]
     results = []
     path_end = _claims.at_horizon(runs["case2", "critic"]).path_end
     for key, judge, case in (("C2", _claims.stops_at_contact, "case1"), ("C4", _claims.force_reached, "case2")):
@@ -89,9 +95,9 @@ def beats_pd(runs: Mapping[tuple[str, str], "Result | _claims.Trajectory"]) -> t
         unit, scale = ("mm", 1e3) if key == "C2" else ("s", 1.0)
         why.append(f"{key} {results[-1]}: {nn.verdict}, {nn.score * scale:.3g} {unit} "
                    f"(PD {pd.verdict}, {pd.score * scale:.3g} {unit})")
-    if c1.verdict == _claims.REPRODUCED and all(r == "beats" for r in results):
+    if c1_ok and all(r == "beats" for r in results):
         answer = "beats"
-    elif c1.verdict == _claims.REPRODUCED and all(r in ("beats", "matches") for r in results):
+    elif c1_ok and all(r in ("beats", "matches") for r in results):
         answer = "matches"
     else:
         answer = "no"
@@ -158,8 +164,9 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
                         runs[case, "critic"] = o.result
                 elif (case, "critic") in base:
                     runs[case, "critic"] = base[case, "critic"]
-            cl = {c.key: c.verdict for c in _claims.evaluate(runs)}
-            beats, why = beats_pd(runs)
+            hz = next(r for r in readings if r.name == name).horizons()
+            cl = {c.key: c.verdict for c in _claims.evaluate(runs, hz)}
+            beats, why = beats_pd(runs, hz)
             rows.append(Row(sub, name, cl, beats, why))
     screen = []
     for sub in subsets():
@@ -190,11 +197,11 @@ def report_lines(s: Search) -> list[str]:
     ]
     lines += [f"| `{f}` | `{v}` | {why} |" for f, v, _, why in SWITCHES]
     lines += ["", summary_lines(s)[0], "",
-              "| changes | reading | C1 | C2 | C3 | C4 | C5 | against PD on C1, C2, C4 | why |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| changes | reading | C1a | C1b | C2 | C3 | C4 | C5 | against PD on C1, C2, C4 | why |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in s.rows:
         v = r.verdicts
-        lines.append(f"| {label(r.sub)} | {r.reading} | {v.get('C1')} | {v.get('C2')} | {v.get('C3')} | "
+        lines.append(f"| {label(r.sub)} | {r.reading} | {v.get('C1a')} | {v.get('C1b')} | {v.get('C2')} | {v.get('C3')} | "
                      f"{v.get('C4')} | {v.get('C5')} | {'**' + r.beats + '**' if r.beats != 'no' else 'no'} | {r.why} |")
     lines += ["", f"The as-printed reading, screened over the first {diagnosis.SEARCH_SCREEN_T_END:g} s of Case 1 "
               f"(dt = {diagnosis.SCREEN_DT:g} s):", "", "| changes | screen | runs away |", "|---|---|---|"]

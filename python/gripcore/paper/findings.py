@@ -1,0 +1,151 @@
+"""Parts of ``report.md`` written from the runs: the three facts of the printed model every
+report states with its numbers (the inert NN, the shared robust term, the E9 push), the
+friction reading's table (the printed critic, the critic with integral action, PID, each
+judged against PD), and the hook of the fair tuning study (:func:`tuning_lines`)."""
+
+from __future__ import annotations
+
+from typing import Any, Iterable, Mapping, Optional, Sequence
+
+import numpy as np
+
+from ..result import Result
+from . import claims as _claims
+from . import diagnosis
+from .jobs import Outcome
+from .readings import Reading
+from .readings import runs as _runs
+
+__all__ = ["facts_lines", "friction_lines", "friction_verdicts", "tuning_lines", "tuning_table"]
+
+
+def _table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + [
+        "| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+
+
+def facts(default: Mapping[tuple[str, str], Result], outcomes: Mapping[str, Outcome]) -> dict[str, float]:
+    """The numbers of the three facts, measured on the default reading's runs: the largest
+    NN and PD torques of the critic (both cases), the largest per-axis robust torque on the
+    path (1 s <= t < 10 s, Case 1), ``K / sqrt 6``, the friction bound ``max(fc, fs)``, and
+    the robust torque at rest (E9's hold-still run, if it ran)."""
+    out: dict[str, float] = {}
+    crit = [default[k] for k in (("case1", "critic"), ("case2", "critic")) if k in default]
+    if crit:
+        out["nn"] = max(float(np.abs(r.tau_parts["nn"]).max()) for r in crit)
+        out["pd"] = max(float(np.abs(r.tau_parts["pd"]).max()) for r in crit)
+        r = crit[0]
+        c, f = r.config.controller, r.config.friction
+        on_path = (r.t >= _claims.CONVERGED_BY) & (r.t < float(r.config.reference.duration))
+        rob = np.abs(r.tau_parts["robust"][on_path])
+        out["robust_max"] = float(rob.max())
+        out["robust_median"] = float(np.median(rob.max(axis=1)))
+        out["k_share"] = float(np.max(np.asarray(c.K, float))) / np.sqrt(6.0)
+        out["bound"] = float(max(np.max(np.asarray(f.fc, float)), np.max(np.asarray(f.fs, float))))
+    rest = outcomes.get(diagnosis.rest_name("reflected", "logistic"))
+    if rest is not None and rest.result is not None:
+        e = rest.result.q - rest.result.q_des
+        out["push"] = float(rest.result.tau_parts["robust"][0, 0])
+        out["push_drift"] = float(e[-1, 0])
+        out["push_t"] = float(rest.result.t[-1])
+    return out
+
+
+def facts_lines(default: Mapping[tuple[str, str], Result], outcomes: Mapping[str, Outcome]) -> list[str]:
+    f = facts(default, outcomes)
+    if "nn" not in f:
+        return []
+    lines = ["## Three facts of the printed model (default reading, measured by this run)", "",
+             f"- **The NN is inert.** With the identity basis on SI-sized signals and leakage `kappa = 1`, "
+             f"the largest NN torque in the critic's Case 1 and Case 2 runs is {f['nn']:.2g} N, against "
+             f"{f['pd']:.2g} N of its PD term: the paper's critic acts as PD plus the robust term plus "
+             f"the E9 push. The normalized basis (`controller.input_scale`) is a row of the sensitivity table.",
+             f"- **The robust term is shared across axes.** (3.28) divides by the norm of all six `s_i`, so "
+             f"each axis gets about `K / sqrt 6` = {f['k_share']:.2g} N; measured on the path (1 s to 10 s, "
+             f"Case 1) the largest axis's robust torque has median {f['robust_median']:.2g} N and maximum "
+             f"{f['robust_max']:.2g} N, below the {f['bound']:.2g} N friction bound `max(fc, fs)` the "
+             f"preset's `K` was meant to dominate."]
+    if "push" in f:
+        lines.append(f"- **E9 pushes away from the object.** Started at perfect tracking and asked to hold "
+                     f"still, the printed critic's robust torque is {f['push']:.3g} N at t = 0, and axis x1 "
+                     f"has moved {f['push_drift'] * 1e3:.3g} mm by t = {f['push_t']:.3g} s.")
+    else:
+        lines.append("- **E9 pushes away from the object**: measured by the diagnosis's hold-still run, "
+                     "which `--quick` skips.")
+    return lines + [""]
+
+
+def friction_verdicts(reading: Reading, outcomes: Mapping[str, Outcome]) -> dict[str, list[_claims.Claim]]:
+    """Per candidate of the friction reading (the printed critic and ``reading.extra``),
+    the claims with that candidate in the critic's place, judged against PD."""
+    res, _ = _runs(outcomes, f"reading/{reading.name}")
+    out = {}
+    for cand in ("critic",) + tuple(reading.extra):
+        runs = {(case, "pd"): res[case, "pd"] for case in ("case1", "case2") if (case, "pd") in res}
+        for case in ("case1", "case2"):
+            if (case, cand) in res:
+                runs[case, "critic"] = res[case, cand]
+        out[cand] = _claims.evaluate(runs, reading.horizons())
+    return out
+
+
+def _integral_is_the_contrast(v: Mapping[str, list[_claims.Claim]]) -> Optional[str]:
+    def n(cand: str) -> int:
+        return sum(c.verdict == _claims.REPRODUCED for c in v.get(cand, []))
+    keys = list(v)
+    if len(keys) < 3:
+        return None
+    printed, integral, pid = keys[0], keys[1], keys[2]
+    return (f"The contrast this reading reproduces is **integral action against none**: the printed critic "
+            f"reproduces {n(printed)} of {len(v[printed])} claims, the critic with integral action "
+            f"{n(integral)}, and a PID with no NN at all {n(pid)}. Its gain comes from the bias weight, "
+            f"which with `kappa = 0` integrates `s` as PID integrates `r`, not from learning `f(h)`.")
+
+
+def friction_lines(reading: Reading, outcomes: Mapping[str, Outcome]) -> list[str]:
+    v = friction_verdicts(reading, outcomes)
+    keys = [c.key for c in next(iter(v.values()))]
+    lines = [f"## The friction reading: {reading.text}", "",
+             "The printed LuGre values are almost no friction (`sigma0 = 0.1 N/m`: the bristles never slip "
+             "over the stroke). This reading makes the bristles stiff and swaps `fs` and `fc` so that stiction "
+             "exceeds Coulomb friction. Each row puts one controller in the critic's place and judges it "
+             "against PD (PD's own claims C3 and C5 are the same in every row). The critic with integral "
+             "action: centred squash (E9), `rho_leak = 5` (E10), `bias = 1`, `kappa = 0`, `Gamma = 100`. "
+             f"dt = {reading.dt:g} s (the bristles' rate `|v| sigma0 / fc` peaks when a finger is pushed on "
+             f"contact); Case 2 horizon {reading.horizon:g} s.", ""]
+    lines += _table(["in the critic's place"] + keys,
+                    [[cand] + [c.verdict for c in cl] for cand, cl in v.items()])
+    lines += [""]
+    for cand, cl in v.items():
+        lines += [f"- {cand}: " + "; ".join(f"{c.key}: {c.measured}" for c in cl if c.key in ("C1a", "C1b", "C3", "C4")) + "."]
+    text = _integral_is_the_contrast(v)
+    return lines + ([""] + [text] if text else []) + [""]
+
+
+def tuning_table(rows: Any) -> list[str]:
+    """A result table of ``gripcore.compare_tuned`` as markdown: a pandas DataFrame (its
+    records) or a sequence of mappings, one row per (controller, seed, ...), every column
+    shown in its order; floats to 4 significant digits."""
+    records = rows.to_dict("records") if hasattr(rows, "to_dict") else [dict(r) for r in rows]
+    if not records:
+        return ["(the study returned no rows)"]
+    header = list(records[0])
+    for r in records[1:]:
+        header += [k for k in r if k not in header]
+
+    def cell(x: Any) -> str:
+        return f"{x:.4g}" if isinstance(x, (float, np.floating)) else "" if x is None else str(x)
+    return _table(header, [[cell(r.get(k)) for k in header] for r in records])
+
+
+def tuning_lines(result: Any = None) -> list[str]:
+    """The report's section on the fair tuning study (its answer to Remark 3): the table
+    of ``gripcore.compare_tuned`` if given, else the statement that it has not been run."""
+    lines = ["## The fair tuning study (Remark 3)", ""]
+    if result is None:
+        return lines + ["**Not yet run.** Remark 3's full test is PD, PID and the critic each tuned over its own "
+                        "gains with an equal budget, on the same training and held-out objects, over several "
+                        "seeds, with cross-evaluation of the shared gains and the critic's ablations. It needs "
+                        "the tuning harness (`gripcore.compare_tuned`), which is not part of this build; R3 above "
+                        "judges only the untuned preset gains.", ""]
+    return lines + tuning_table(result) + [""]
