@@ -3,7 +3,9 @@
 The preset geometry is symmetric, so three pairs of axes carry the same numbers
 (``x1 = y1``, ``x2 = y3``, ``y2 = x3``): drawn on one axes they hide each other. Every
 time plot here has one panel per finger, its x axis solid and its y axis dashed, and a
-note that names the pairs. Lengths are in mm, forces in N, and each figure has one title.
+note that names the pairs. Lengths are in mm, forces in N, and each figure has one title
+that states the span it draws (the horizon its judges read). Tick labels carry their
+values (no offset notation), and each panel's label is its title, clear of its legend.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ FIGURES = {
     "fig7": ("case2", "critic", "forces", "Fig. 7: forces, adaptive critic NN, Case 2"),
     "fig8": ("case2", "pd", "forces", "Fig. 8: forces, PD, Case 2"),
     "fig9": ("case2", "pd", "force_errors", "Fig. 9: force errors, PD, Case 2"),
+    "case2_tracking": ("case2", "critic", "errors", "Case 2 tracking errors, adaptive critic NN (the text after Fig. 7)"),
 }
 
 
@@ -58,7 +61,7 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
     lo, hi = lo - pad, hi + pad
     fig = file_figure(figsize=(13, 4.2))
     axs = fig.subplots(1, N_FINGERS, sharey=True)
-    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.16, top=0.9, wspace=0.06)
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.16, top=0.86, wspace=0.06)
     for i, a in enumerate(axs):
         for j, style in ((0, "-"), (1, "--")):
             k = 2 * i + j
@@ -71,7 +74,8 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
             for y in (-band, band):
                 a.axhline(y, color="0.5", lw=0.8, ls="-.", label=f"band +-{band:.3g}{off}" if y > 0 else None)
         a.axhline(0.0, color="k", lw=0.5)
-        a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.set_title(f"finger {i + 1}", loc="left", fontweight="bold", fontsize="medium")
+        a.ticklabel_format(axis="y", useOffset=False)  # a constant error is drawn at its value
         a.grid(True, alpha=0.3)
         a.legend(loc=legend, fontsize="small")
     axs[0].set_ylabel(ylabel)
@@ -86,7 +90,7 @@ def _paths(res: Result, title: str) -> Any:
     points = np.broadcast_to(np.asarray(res.config.to_core()["contact"]["points"], float), 6) * 1e3
     fig = file_figure(figsize=(13, 4.5))
     axs = fig.subplots(1, N_FINGERS)
-    fig.subplots_adjust(left=0.05, right=0.99, bottom=0.12, top=0.9, wspace=0.22)
+    fig.subplots_adjust(left=0.05, right=0.99, bottom=0.12, top=0.86, wspace=0.22)
     q, qd = res.q * 1e3, res.q_des * 1e3
     for i, a in enumerate(axs):
         ix, iy = 2 * i, 2 * i + 1
@@ -102,7 +106,8 @@ def _paths(res: Result, title: str) -> Any:
         a.plot(qd[:, ix], qd[:, iy], "k:", lw=1.2, label="desired")
         a.plot(q[:, ix], q[:, iy], color="C0", lw=1.6, label="actual")
         a.plot(points[ix], points[iy], "X", color="C3", ms=9, label="contact point")
-        a.text(0.03, 0.96, f"finger {i + 1}", transform=a.transAxes, va="top", fontweight="bold")
+        a.set_title(f"finger {i + 1}", loc="left", fontweight="bold", fontsize="medium")
+        a.ticklabel_format(useOffset=False)
         a.set_xlabel(f"{AXES[ix]} [mm]")
         a.set_ylabel(f"{AXES[iy]} [mm]")
         a.grid(True, alpha=0.3)
@@ -140,7 +145,7 @@ def write(results: dict[tuple[str, str], Result], out: Path, suffix: str = "",
         res = results[case, ctrl]
         stopped = res.t[-1] < float(res.config.reference.duration)
         note = f" (run stopped at {res.t[-1]:.3g} s: it ran away)" if stopped else ""
-        fig = figure(res, kind, title + suffix + note)
+        fig = figure(res, kind, f"{title}{suffix}, 0-{res.t[-1]:.3g} s{note}")
         path = out / f"{name}.png"
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=90, format="png")
