@@ -102,3 +102,14 @@ def test_the_tuning_hook_renders_a_result_table_or_says_not_run():
         assert lines[0] == "| controller | seed | held_out |" and lines[2] == "| pd | 0 | 0.1235 |"
     assert any("Not yet run" in line for line in findings.tuning_lines(None))
     assert "| critic | 1 | 2 |" in findings.tuning_lines(rows)
+
+
+def test_the_e12_and_input_scale_switches_validate_and_default_to_the_printed_critic():
+    c = gripcore.Config()
+    assert (c.controller.rho_sign, c.controller.input_scale) == ("as-printed", 1.0)
+    assert c.replace("controller.rho_sign", "proof").controller.rho_sign == "proof"
+    with pytest.raises(gripcore.ConfigError, match="rho_sign must be one of"):
+        c.replace("controller.rho_sign", "minus")
+    with pytest.raises(gripcore.ConfigError, match="input_scale must be > 0"):
+        c.replace("controller.input_scale", 0.0).validate()
+    assert readings.NORMALIZED_SCALE == pytest.approx(10.0 / 0.0483, rel=0.01)

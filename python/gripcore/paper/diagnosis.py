@@ -105,8 +105,15 @@ def rest_name(reading: str, squash: str) -> str:
     return f"diag/rest/{reading}/{squash}"
 
 
+E12_T_END = 1.0
+"""s: the as-printed critic with the proof's sign of rho' (E12), Case 1: 80 times the 12 ms
+by which the printed one has run past 0.1 m (a full 12 s run costs about 40 CPU seconds)."""
+E12_NAME = "diag/e12/as-printed"
+
+
 def jobs() -> list[Job]:
     out = [Job(series_name(dt), "diagnosis", screen_config({}, dt)) for dt in SERIES_DT]
+    out.append(Job(E12_NAME, "diagnosis", screen_config({"controller.rho_sign": "proof"}, t_end=E12_T_END)))
     out += [Job(rest_name(r, q), "diagnosis", rest_config(r, q))
             for r in REST_T_END for q in ("logistic", "centered")]
     out += [Job(f"diag/change/{name}", "diagnosis", screen_config(over)) for name, over, _ in CHANGES]
@@ -155,6 +162,7 @@ class Diagnosis:
     e9: list[list[str]] = field(default_factory=list)
     e10: list[list[str]] = field(default_factory=list)
     e11: list[list[str]] = field(default_factory=list)
+    e12: Optional[tuple[str, bool]] = None
 
 
 def rho_from_log(res: Result) -> np.ndarray:
@@ -209,6 +217,8 @@ def analyse(outcomes: Mapping[str, Outcome], reading_runs: Mapping[str, Mapping[
         if o is not None:
             text, away = screen_text(o)
             d.changes.append((name, why, text, away))
+    if E12_NAME in outcomes:
+        d.e12 = screen_text(outcomes[E12_NAME])
     from . import search  # the switches' single-change screens are the search's runs
 
     for i, (_, _, lab, why) in enumerate(search.SWITCHES):
@@ -308,6 +318,10 @@ def report_lines(d: Diagnosis) -> list[str]:
     lines += [("Within the screen the runaway stops with: " + "; ".join(stop) + "." if stop else
                    "No single change stops the runaway.")
               + " A screen is not a verdict: an error below the stroke at its end may still grow.", ""]
+    if d.e12 is not None:
+        lines += [f"E12 over longer: the as-printed critic with `rho_sign = proof`, Case 1, first {E12_T_END:g} s "
+                  f"(dt = {SCREEN_DT:g} s): {d.e12[0]}; " + ("it runs away." if d.e12[1] else
+                  "it does not run away: the runaway of the printed critic rests on the sign of (3.29)."), ""]
     lines += ["### E9: the critic pushes at rest", "",
               "At perfect tracking at rest (`r = 0`, `rho = 0`, `hbar = 0` with the default `B`) the printed "
               "logistic gives `R = P/2` and `s = sigma'(0) M^-1 P R = P^2 / (8 M)` on every axis, so the robust "
@@ -349,6 +363,10 @@ def summary_lines(d: Diagnosis) -> list[str]:
             out.append(f"- One change at a time over the first {SERIES_T_END:g} s: " +
                        ("the runaway stops with " + "; ".join(stop) if stop else "no single change stops it") +
                        ("; it goes on with " + "; ".join(keep) if keep else "") + ".")
+    if d.e12 is not None:
+        out.append(f"- E12: with the sign of rho' that the proof's (3.37) needs, the as-printed critic "
+                   + ("still runs away" if d.e12[1] else "no longer runs away")
+                   + f" over the first {E12_T_END:g} s of Case 1 ({d.e12[0]}).")
     if d.e9:
         out.append("- E9: started at perfect tracking and asked to hold still, the printed critic pushes away "
                    "from the object (" + "; ".join(f"{row[0]}: {row[4]}" for row in d.e9) +

@@ -33,6 +33,8 @@ def facts(default: Mapping[tuple[str, str], Result], outcomes: Mapping[str, Outc
     crit = [default[k] for k in (("case1", "critic"), ("case2", "critic")) if k in default]
     if crit:
         out["nn"] = max(float(np.abs(r.tau_parts["nn"]).max()) for r in crit)
+        out["nn1"] = float(np.abs(crit[0].tau_parts["nn"]).max())
+        out["t2"] = float(crit[-1].t[-1])
         out["pd"] = max(float(np.abs(r.tau_parts["pd"]).max()) for r in crit)
         r = crit[0]
         c, f = r.config.controller, r.config.friction
@@ -57,7 +59,8 @@ def facts_lines(default: Mapping[tuple[str, str], Result], outcomes: Mapping[str
         return []
     lines = ["## Three facts of the printed model (default reading, measured by this run)", "",
              f"- **The NN is inert.** With the identity basis on SI-sized signals and leakage `kappa = 1`, "
-             f"the largest NN torque in the critic's Case 1 and Case 2 runs is {f['nn']:.2g} N, against "
+             f"the largest NN torque is {f['nn1']:.2g} N in Case 1 and {f['nn']:.2g} N over both cases "
+             f"(Case 2 to {f['t2']:g} s), against "
              f"{f['pd']:.2g} N of its PD term: the paper's critic acts as PD plus the robust term plus "
              f"the E9 push. The normalized basis (`controller.input_scale`) is a row of the sensitivity table.",
              f"- **The robust term is shared across axes.** (3.28) divides by the norm of all six `s_i`, so "
