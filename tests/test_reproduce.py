@@ -36,7 +36,7 @@ def test_each_reading_steps_inside_the_rk4_limit(reading, controller):
 
 
 def test_the_unit_reading_is_one_kilogram():
-    cfg = readings.config("case1", "pd", readings.READINGS[2])
+    cfg = readings.config("case1", "pd", next(r for r in readings.READINGS if r.name == "unit"))
     assert diagnosis.mass(cfg) == 1.0 and cfg.gripper.mass_formula == "unit"
 
 

@@ -185,7 +185,7 @@ def rho_from_log(res: Result) -> np.ndarray:
     else:
         sg = 1.0 / (1.0 + np.exp(-arg))
         slope = sg * (1.0 - sg)
-    rate = -p * slope * kv * r / m
+    rate = -p * slope * kv * r / m * (-1.0 if c.rho_sign == "proof" else 1.0)  # E12
     rho = np.zeros_like(r)
     dt = np.diff(res.t)
     for k in range(len(dt)):
