@@ -51,6 +51,7 @@ CHANGES = (
     ("K = 0", {"controller.K": 0.0}, "no robust term"),
     ("Gamma = 0", {"controller.Gamma": 0.0}, "no NN learning (W stays 0)"),
     ("P = 0", {"controller.P": 0.0}, "no critic signal (R = 0)"),
+    ("rho_sign = proof", {"controller.rho_sign": "proof"}, "E12: rho' with the sign (3.37) needs"),
 )
 
 
@@ -104,8 +105,15 @@ def rest_name(reading: str, squash: str) -> str:
     return f"diag/rest/{reading}/{squash}"
 
 
+E12_T_END = 1.0
+"""s: the as-printed critic with the proof's sign of rho' (E12), Case 1: 80 times the 12 ms
+by which the printed one has run past 0.1 m (a full 12 s run costs about 40 CPU seconds)."""
+E12_NAME = "diag/e12/as-printed"
+
+
 def jobs() -> list[Job]:
     out = [Job(series_name(dt), "diagnosis", screen_config({}, dt)) for dt in SERIES_DT]
+    out.append(Job(E12_NAME, "diagnosis", screen_config({"controller.rho_sign": "proof"}, t_end=E12_T_END)))
     out += [Job(rest_name(r, q), "diagnosis", rest_config(r, q))
             for r in REST_T_END for q in ("logistic", "centered")]
     out += [Job(f"diag/change/{name}", "diagnosis", screen_config(over)) for name, over, _ in CHANGES]
@@ -131,7 +139,7 @@ def mechanism(d: "Diagnosis") -> str:
         return "The printed critic does not run away within the screen."
     m = mass(screen_config({}))
     needs = [a for a in ("Gamma = 0", "P = 0") if away.get(a) is False]
-    keeps = [a for a in ("K = 0", "squash = centered", "rho_leak = 5", "slope_of = r", "bias = 1") if away.get(a)]
+    keeps = [a for a in ("K = 0", "squash = centered", "rho_leak = 5", "slope_of = r", "bias = 1", "rho_sign = proof") if away.get(a)]
     text = ""
     if len(needs) == 2:
         text = (f"The runaway needs both the NN's learning and the critic signal (Gamma = 0 or P = 0 stops "
@@ -154,6 +162,7 @@ class Diagnosis:
     e9: list[list[str]] = field(default_factory=list)
     e10: list[list[str]] = field(default_factory=list)
     e11: list[list[str]] = field(default_factory=list)
+    e12: Optional[tuple[str, bool]] = None
 
 
 def rho_from_log(res: Result) -> np.ndarray:
@@ -176,7 +185,7 @@ def rho_from_log(res: Result) -> np.ndarray:
     else:
         sg = 1.0 / (1.0 + np.exp(-arg))
         slope = sg * (1.0 - sg)
-    rate = -p * slope * kv * r / m
+    rate = -p * slope * kv * r / m * (-1.0 if c.rho_sign == "proof" else 1.0)  # E12
     rho = np.zeros_like(r)
     dt = np.diff(res.t)
     for k in range(len(dt)):
@@ -208,6 +217,8 @@ def analyse(outcomes: Mapping[str, Outcome], reading_runs: Mapping[str, Mapping[
         if o is not None:
             text, away = screen_text(o)
             d.changes.append((name, why, text, away))
+    if E12_NAME in outcomes:
+        d.e12 = screen_text(outcomes[E12_NAME])
     from . import search  # the switches' single-change screens are the search's runs
 
     for i, (_, _, lab, why) in enumerate(search.SWITCHES):
@@ -254,12 +265,13 @@ def analyse(outcomes: Mapping[str, Outcome], reading_runs: Mapping[str, Mapping[
             r1 = outcomes.get(f"search/{name}/{lab}/case1")
             r2 = outcomes.get(f"search/{name}/{lab}/case2")
             if r1 is None or r2 is None or r1.result is None or r2.result is None:
-                d.e11.append([name, lab, "diverged", "", "", ""])
+                d.e11.append([name, lab, "diverged", "", "", "", ""])
                 continue
             cl = {c.key: c for c in _claims.evaluate({("case1", "critic"): r1.result, ("case1", "pd"): runs["case1", "pd"],
-                                                      ("case2", "critic"): r2.result, ("case2", "pd"): runs["case2", "pd"]})}
-            d.e11.append([name, lab, cl["C1"].verdict, cl["C2"].verdict, cl["C4"].verdict,
-                          cl["C1"].measured.split(";")[0]])
+                                                      ("case2", "critic"): r2.result, ("case2", "pd"): runs["case2", "pd"]},
+                                                     {"case2": float(r2.result.t[-1])})}
+            d.e11.append([name, lab, cl["C1a"].verdict, cl["C1b"].verdict, cl["C2"].verdict, cl["C4"].verdict,
+                          cl["C1b"].measured])
     return d
 
 
@@ -280,6 +292,11 @@ def report_lines(d: Diagnosis) -> list[str]:
              "| E11 | (3.33) differentiates `R` with `sigma'(r)`; (3.26), (3.28), (3.29) use `sigma'(hbar)`; the proof's "
              "cancellation needs them equal, and no `B` makes `hbar = r` (`h` holds no `e`) | `sigma'(hbar)`, `B` selecting `v` | "
              "`controller.slope_of` = `hbar` \\| `r` | switch table |",
+             "| E12 | (3.37) carries `R^T P sigma' [-M^-1 Kv r + ...]`; (3.38) rewrites it with the opposite sign, and "
+             "(3.29) was chosen to cancel the rewritten one: the cancellation (3.37) needs is `rho' = + P sigma'(hbar) "
+             "M^-1 Kv r`, so the windup of E10 is inherited from a sign slip. (3.38) also prints `sigma(hbar)` for "
+             "`sigma'(hbar)` and `+ v` for `+ r` (typos) | as printed | `controller.rho_sign` = `as-printed` \\| `proof` | "
+             "one-change screen; sensitivity table |",
              "| - | the identity basis `phi(h) = h` has no constant term: `f_hat = 0` whenever `h = 0` | no bias | "
              "`controller.bias` (0: none) | switch table |",
              ""]
@@ -301,6 +318,10 @@ def report_lines(d: Diagnosis) -> list[str]:
     lines += [("Within the screen the runaway stops with: " + "; ".join(stop) + "." if stop else
                    "No single change stops the runaway.")
               + " A screen is not a verdict: an error below the stroke at its end may still grow.", ""]
+    if d.e12 is not None:
+        lines += [f"E12 over longer: the as-printed critic with `rho_sign = proof`, Case 1, first {E12_T_END:g} s "
+                  f"(dt = {SCREEN_DT:g} s): {d.e12[0]}; " + ("it runs away." if d.e12[1] else
+                  "it does not run away: the runaway of the printed critic rests on the sign of (3.29)."), ""]
     lines += ["### E9: the critic pushes at rest", "",
               "At perfect tracking at rest (`r = 0`, `rho = 0`, `hbar = 0` with the default `B`) the printed "
               "logistic gives `R = P/2` and `s = sigma'(0) M^-1 P R = P^2 / (8 M)` on every axis, so the robust "
@@ -319,7 +340,7 @@ def report_lines(d: Diagnosis) -> list[str]:
     lines += ["", "### E11 and the bias input: one switch at a time", "",
               "Each switch alone (the search's single-change runs) against the printed critic's verdicts in "
               "the readings table:", ""]
-    lines += _table(["reading", "switch", "C1", "C2", "C4", "C1 measured"], d.e11)
+    lines += _table(["reading", "switch", "C1a", "C1b", "C2", "C4", "C1b measured"], d.e11)
     lines += [""]
     return lines
 
@@ -342,6 +363,10 @@ def summary_lines(d: Diagnosis) -> list[str]:
             out.append(f"- One change at a time over the first {SERIES_T_END:g} s: " +
                        ("the runaway stops with " + "; ".join(stop) if stop else "no single change stops it") +
                        ("; it goes on with " + "; ".join(keep) if keep else "") + ".")
+    if d.e12 is not None:
+        out.append(f"- E12: with the sign of rho' that the proof's (3.37) needs, the as-printed critic "
+                   + ("still runs away" if d.e12[1] else "no longer runs away")
+                   + f" over the first {E12_T_END:g} s of Case 1 ({d.e12[0]}).")
     if d.e9:
         out.append("- E9: started at perfect tracking and asked to hold still, the printed critic pushes away "
                    "from the object (" + "; ".join(f"{row[0]}: {row[4]}" for row in d.e9) +
