@@ -27,7 +27,7 @@ import importlib
 import sys
 from typing import Any
 
-from . import plot
+from . import plot, sample
 from ._axes import AXES
 from ._core import Command, Controller, ControllerBatch, Friction, Plant
 from ._version import __version__
@@ -66,6 +66,7 @@ __all__ = [
     "load",
     "plot",
     "presets",
+    "sample",
     "simulate",
     "simulate_many",
     "sweep",

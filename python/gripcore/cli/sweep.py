@@ -11,10 +11,11 @@ from typing import Any, Sequence, TextIO
 
 from .._axes import AXES
 from ..config import Config
-from ..errors import SimulationDiverged
+from ..errors import ConfigError, SimulationDiverged, in_context
 from ..simulate import simulate
 from ..study import sweep
 from ..study.frames import field_columns, field_value
+from ..sample import parse as parse_sample
 from ..study.output import check_out
 from ._common import (
     UsageError,
@@ -51,6 +52,18 @@ def add_parser(sub: Any) -> None:
         "(controller.Kv=10,20,40; controller.kind=pd,critic; "
         "contact.ks=300,[100,200,300,300,300,300]); repeatable: the grid is the product",
     )
+    p.add_argument(
+        "--sample",
+        action="append",
+        metavar="section.field=DIST",
+        help="draw a field per run: uniform:LO:HI, loguniform:LO:HI, normal:MU:SD[:LO:HI], "
+        "choice:A,B,..., fixed:V, then optionally :axis (six draws), :rel (times the "
+        "config's value) or :add (plus it); e.g. contact.ks=loguniform:100:1000, "
+        "friction.fc=uniform:0.5:1.5:rel; repeatable",
+    )
+    p.add_argument("--design", choices=("random", "lhs", "sobol"), default="random",
+                   help="how the --sample values are drawn: each run its own stream "
+                   "(default), a Latin hypercube or a scrambled Sobol design (needs scipy)")
     p.add_argument("--runs", type=int, metavar="N",
                    help="Monte Carlo runs per grid point, each with its own sim.seed")
     p.add_argument("--seed", type=int, metavar="S",
@@ -152,6 +165,18 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise UsageError(
             "--grid sim.seed=... sets the seeds that --runs / --seed draw: give one or the other"
         )
+    sample: dict[str, Any] = {}
+    for item in args.sample or []:
+        key, eq, text = item.partition("=")
+        key = key.strip()
+        if not eq or "." not in key:
+            raise UsageError(f"--sample {item!r}: must be section.field=DIST")
+        if key in sample or key in grid:
+            raise UsageError(f"--sample {key} given twice (or also in --grid)")
+        try:
+            sample[key] = parse_sample(text)
+        except ConfigError as e:
+            raise in_context(e, f"--sample {key}") from None
     metrics = [m.strip() for m in args.metrics.split(",") if m.strip()] if args.metrics else None
     cfg = load_config(args.config, args.controller, args.set or [])
     if metrics:
@@ -174,7 +199,8 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             sw = sweep(cfg, grid, runs=args.runs, seed=args.seed, executor=executor,
-                       progress=progress, threads=args.threads, out=args.out)
+                       progress=progress, threads=args.threads, out=args.out,
+                       sample=sample or None, design=args.design)
     except ImportError as e:  # pandas missing
         print(f"error: {e}", file=err)
         return 1

@@ -128,13 +128,15 @@ def frame(
     records: Sequence[Mapping[str, Any]],
     rows: Sequence[int] | None = None,
     shapes: Mapping[str, tuple[int, ...]] | None = None,
+    samples: Sequence[Mapping[str, Any]] | None = None,
 ) -> pandas.DataFrame:
     """One row per record: ``point``, the swept fields (a per-axis value as one column
     per axis, :func:`field_columns`), :data:`RUN_COLUMNS`, then every metric (per-axis
     ones as ``name_x1`` ... ``name_y3``; NaN or NA where diverged).
     ``rows``: the sweep's row index of each record (default ``0..n-1``), for a part of
     a sweep (a finished batch, the rows done before an interruption). ``shapes``: the
-    fields' :func:`field_shapes` (computed from ``points`` when not given)."""
+    fields' :func:`field_shapes` (computed from ``points`` when not given). ``samples``:
+    every row's sampled values (the sweep's, in row order), as columns after the grid's."""
     pd = pandas_module()
     per = 1 if runs is None else runs
     n = len(records)
@@ -144,6 +146,10 @@ def frame(
     shapes = field_shapes(points, fields) if shapes is None else shapes
     for f in fields:
         cols.update(_field_cols(f, shapes[f], [points[int(p)].get(f) for p in point_idx]))
+    if samples:
+        for f in samples[0]:
+            shape = (N_AXES,) if any(isinstance(s[f], list) for s in samples) else ()
+            cols.update(_field_cols(f, shape, [samples[int(i)][f] for i in row_idx]))
     cols["run"] = row_idx % per
     if seeds is None:
         cols["seed"] = np.array([points[int(p)].sim.seed for p in point_idx], dtype=np.uint64)

@@ -47,6 +47,8 @@ class SweepResult:
         warnings: the distinct warnings the runs gave.
         grid: the grid's values by field, whose cartesian product the points are (the
             dimensions of :meth:`to_xarray`); None for a ``configs=`` sweep.
+        samples: every row's sampled values (``sweep(..., sample=...)``), ``{field:
+            value}`` per row in row order, or None. Their columns follow the grid's.
     """
 
     metrics: pandas.DataFrame
@@ -57,6 +59,12 @@ class SweepResult:
     seed: Any = None
     warnings: tuple[str, ...] = dataclass_field(default_factory=tuple)
     grid: dict[str, list[Any]] | None = None
+    samples: list[dict[str, Any]] | None = None
+
+    @property
+    def sampled(self) -> tuple[str, ...]:
+        """The sampled fields (``sweep(..., sample=...)``), in the spec's order."""
+        return tuple(self.samples[0]) if self.samples else ()
 
     def __len__(self) -> int:
         return len(self.metrics)
@@ -71,12 +79,16 @@ class SweepResult:
         ``gripcore.simulate(sw.config(i))`` reproduces that row."""
         r = self.metrics.iloc[row]
         cfg = self.points[int(r["point"])]
-        return cfg if self.runs is None else cfg.replace("sim.seed", int(r["seed"]))
+        if self.runs is None:
+            return cfg
+        drawn = self.samples[int(r["point"]) * self.runs + int(r["run"])] if self.samples else {}
+        return cfg.replace_many({"sim.seed": int(r["seed"]), **drawn})
 
     def metric_names(self) -> list[str]:
         """The metric columns of :attr:`metrics`."""
         cols = list(self.metrics.columns)
-        fixed = {"point", *RUN_COLUMNS, *(c for f in self.fields for c in field_columns(cols, f))}
+        named = (*self.fields, *self.sampled)
+        fixed = {"point", *RUN_COLUMNS, *(c for f in named for c in field_columns(cols, f))}
         return [c for c in cols if c not in fixed]
 
     def _metrics_by_name(self) -> dict[str, list[str]]:

@@ -12,7 +12,9 @@ from .. import _core
 from ..errors import ConfigError, GripcoreWarning, config_error, in_context, one_error
 from .executors import resolve_executor, run_all
 from .frames import field_shapes, frame, pandas_module
+from ..sample import check_spec
 from .grid import build_points, draw_seeds, grid_values, listed
+from .sampling import sampled_rows, warn_nothing_random
 from .output import RowWriter
 from .result import SweepResult
 
@@ -33,6 +35,8 @@ def sweep(
     batch_size: int | None = None,
     out: str | os.PathLike[str] | None = None,
     resume: bool = False,
+    sample: Mapping[str, Any] | None = None,
+    design: str = "random",
 ) -> SweepResult:
     """Run ``base`` over a grid of values (or a list of configs), optionally ``runs``
     Monte Carlo runs per point, and collect the metrics in a DataFrame.
@@ -71,6 +75,16 @@ def sweep(
             (:mod:`gripcore.study.output`): checked before the first run, kept with every
             finished row if the sweep is interrupted or fails, and replaced by the whole
             table, in order, when it ends.
+        sample: dotted field -> distribution (:mod:`gripcore.sample`: ``Uniform``,
+            ``LogUniform``, ``Normal``, ``Choice``, ``Fixed``, or a string such as
+            ``"loguniform:100:1000"``): run ``k`` of every point draws its values from its
+            own stream, seeded from (``seed``, ``k``, the field), the same at every point.
+            The values are columns of :attr:`SweepResult.metrics` (after the grid's) and
+            :meth:`SweepResult.config` rebuilds any row. Implies ``runs=1`` when ``runs``
+            is None. Checked against every field's rule before any run.
+        design: ``"random"`` (each run its own stream), or a low-discrepancy design over
+            the ``runs`` of the sample: ``"lhs"`` (Latin hypercube) or ``"sobol"``
+            (scrambled; ``runs`` a power of 2), from ``scipy.stats.qmc``.
         resume: with ``out``, keep the rows already in that file (same ``point``, ``run``
             and ``seed``: give the same ``seed`` as the first time) and run only the
             others. The returned rows are the file's and the new ones, in order.
@@ -93,7 +107,12 @@ def sweep(
     grid = listed(grid)
     points, fields = build_points(base, grid, configs)
     axes = grid_values(grid or {}, points) if configs is None else None
-    if seed is not None and runs is None:
+    spec = check_spec(sample, points[0]) if sample else None
+    if spec is not None:
+        both = [f for f in spec if f in fields or f == "sim.seed"]
+        if both:
+            raise ValueError(f"{both[0]} is both swept and sampled: drop it from one of them")
+    if (seed is not None or spec is not None) and runs is None:
         runs = 1
     if runs is not None:
         if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
@@ -104,9 +123,15 @@ def sweep(
                 raise ValueError("the grid sets sim.seed, which runs= draws: drop one of them")
             fields = [f for f in fields if f != "sim.seed"]
         seeds, entropy = draw_seeds(runs, seed)
-        todo = [p.replace("sim.seed", s) for p in points for s in seeds]
+        if spec is None:
+            samples = None
+            todo = [p.replace("sim.seed", s) for p in points for s in seeds]
+            if runs > 1:
+                warn_nothing_random(points, runs)
+        else:
+            samples, todo = sampled_rows(spec, points, seeds, entropy, design)
     else:
-        seeds, entropy = None, None
+        seeds, entropy, samples = None, None, None
         todo = list(points)
     if threads is not None and (
         isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1
@@ -126,7 +151,7 @@ def sweep(
     shapes = field_shapes(points, fields)  # once: every part has the whole sweep's columns
 
     def part(recs: Sequence[dict[str, Any]], idx: Sequence[int]) -> Any:
-        return frame(points, fields, runs, seeds, recs, rows=idx, shapes=shapes)
+        return frame(points, fields, runs, seeds, recs, rows=idx, shapes=shapes, samples=samples)
 
     def on_done(s: int, recs: list[dict[str, Any]]) -> None:
         if writer is not None:
@@ -143,13 +168,14 @@ def sweep(
         idx = [r for r, rec in zip(rows, records) if rec is not None]
         finished = [rec for rec in records if rec is not None]
         e.sweep_result = _result(  # type: ignore[attr-defined]
-            part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results, axes
+            part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results, axes,
+            samples,
         )
         if writer is not None:
             writer.abort()
         raise
     df = part(done, rows)
-    sw = _result(df, done, points, fields, runs, entropy, kept, keep_results, axes)
+    sw = _result(df, done, points, fields, runs, entropy, kept, keep_results, axes, samples)
     for w in sw.warnings:
         warnings.warn(w, GripcoreWarning, stacklevel=2)
     if writer is not None:
@@ -167,6 +193,7 @@ def _result(
     kept: Any,
     keep_results: bool,
     grid: dict[str, list[Any]] | None = None,
+    samples: list[dict[str, Any]] | None = None,
 ) -> SweepResult:
     """The SweepResult of the finished records (and the rows kept from a file)."""
     seen: dict[str, None] = {}
@@ -187,6 +214,7 @@ def _result(
         seed=entropy,
         warnings=tuple(seen),
         grid=grid,
+        samples=samples,
     )
 
 
