@@ -9,6 +9,7 @@ adaptive-critic hybrid position/force controller of Jagannathan & Galan and its 
     gripcore.simulate(cfg, plant=my_plant)                      # gripcore's loop, your plant
     sw = gripcore.sweep(cfg, grid={"controller.Kv": [10, 20, 40]}, runs=10, seed=1)
     sw.metrics                                                  # pandas DataFrame, one row a run
+    tr = gripcore.tune(cfg, objective="claims", objects=16, trials=100)   # gripcore[tune]
     res.axis("x1")["q"]; gripcore.AXES                          # one axis's columns, by name
     res.to_pandas(units="attrs"); res.to_xarray()               # labelled data, units kept
 
@@ -37,6 +38,7 @@ from .paper import presets
 from .result import Result, load
 from .simulate import simulate, simulate_many
 from .study import SweepResult, sweep
+from .tuning import CompareResult, TuneResult, compare_tuned, tune
 
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
 sys.modules[f"{__name__}.presets"] = presets
@@ -51,6 +53,7 @@ def __getattr__(name: str) -> Any:
 __all__ = [
     "AXES",
     "Command",
+    "CompareResult",
     "Config",
     "ConfigError",
     "Controller",
@@ -62,7 +65,9 @@ __all__ = [
     "ResultFileError",
     "SimulationDiverged",
     "SweepResult",
+    "TuneResult",
     "__version__",
+    "compare_tuned",
     "load",
     "plot",
     "presets",
@@ -70,4 +75,5 @@ __all__ = [
     "simulate",
     "simulate_many",
     "sweep",
+    "tune",
 ]

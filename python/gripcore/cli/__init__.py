@@ -48,7 +48,7 @@ from typing import Sequence
 
 from .._version import __version__
 from ..errors import ConfigError
-from . import mujoco, presets, reproduce, run, sweep
+from . import mujoco, presets, reproduce, run, sweep, tune
 from ._common import UsageError, parse_grid, parse_set
 from ._tables import format_metrics, format_sweep
 
@@ -67,6 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_parser(sub)
     presets.add_parsers(sub)
     sweep.add_parser(sub)
+    tune.add_parser(sub)
     reproduce.add_parser(sub)
     mujoco.add_parser(sub)
     return p

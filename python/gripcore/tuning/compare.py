@@ -1,0 +1,3 @@
+"""placeholder"""
+def compare_tuned(*a, **k): raise NotImplementedError
+class CompareResult: pass
