@@ -22,7 +22,7 @@ class Wrapped:
     """A plant that is not gripcore's type: the built-in one behind plain Python methods."""
 
     def __init__(self, cfg, internals=True):
-        self.plant = gripcore.Plant(cfg)
+        self.plant = gripcore.Plant(cfg, environment=False)  # the loop adds the noise
         if internals:
             self.internals = self.plant.internals
 
@@ -38,7 +38,7 @@ class Wrapped:
 def test_simulate_with_the_built_in_plant_is_the_sampled_mode_bit_for_bit(kind):
     cfg = cfg_of(kind, **{"noise.force": 0.002})
     ours = gripcore.simulate(cfg)
-    for plant in (gripcore.Plant(cfg), Wrapped(cfg)):
+    for plant in (gripcore.Plant(cfg, environment=False), Wrapped(cfg)):
         theirs = gripcore.simulate(cfg, plant=plant)
         for name in COLUMNS:
             assert np.array_equal(getattr(theirs, name), getattr(ours, name)), (kind, name)

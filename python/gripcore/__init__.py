@@ -30,7 +30,7 @@ from typing import Any
 
 from . import plot, sample
 from ._axes import AXES
-from ._core import Command, Controller, ControllerBatch, Friction, Plant
+from ._core import Command, Controller, ControllerBatch, Friction, Plant, PlantBatch
 from ._version import __version__
 from .config import Config
 from .errors import ConfigError, GripcoreWarning, ResultFileError, SimulationDiverged
@@ -61,6 +61,7 @@ __all__ = [
     "Friction",
     "GripcoreWarning",
     "Plant",
+    "PlantBatch",
     "Result",
     "ResultFileError",
     "SimulationDiverged",

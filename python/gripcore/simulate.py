@@ -72,7 +72,10 @@ def simulate(cfg: ConfigLike, plant: Any = None) -> Result:
             that also has ``internals() -> (z, friction)`` feeds the exact model and a
             critic with ``z_source = 'true'``; without it ``z`` and ``f_true`` are NaN,
             ``exact`` is refused and such a critic takes ``z`` from its observer (with a
-            warning). ``reset`` gets the :class:`Config`.
+            warning). ``reset`` gets the :class:`Config`. The loop adds the config's
+            sensor noise and disturbance itself, so a :class:`gripcore.Plant` given here
+            must not add them too: a config with noise or a disturbance needs
+            ``Plant(cfg, environment=False)`` (a ``ValueError`` says so).
 
     Raises:
         ConfigError: the config is invalid (``.errors`` lists every violation).
@@ -80,9 +83,25 @@ def simulate(cfg: ConfigLike, plant: Any = None) -> Result:
     """
     cfg = coerce_config(cfg)
     if plant is not None:
+        _check_environment(cfg, plant)
         return _finish(_core.simulate_plant(cfg.to_core(), plant, cfg), cfg, stacklevel=2)
     out = _core.simulate(cfg)
     return _finish(out, cfg, stacklevel=2)
+
+
+def _check_environment(cfg: Config, plant: Any) -> None:
+    """A gripcore Plant that applies the noise and disturbance the loop applies as well
+    would apply them twice: refused, naming the argument that turns them off."""
+    if not (isinstance(plant, _core.Plant) and plant.environment):
+        return
+    noisy = any(np.any(np.asarray(cfg.get(f"noise.{q}"), dtype=float) != 0.0)
+                for q in ("position", "velocity", "force"))
+    if noisy or cfg.get("disturbance.kind") != "none":
+        raise ValueError(
+            "simulate(cfg, plant=gripcore.Plant(cfg)): the loop adds the config's sensor noise "
+            "and disturbance, and this Plant adds them too (environment=True): give "
+            "gripcore.Plant(cfg, environment=False)"
+        )
 
 
 ON_ERROR: tuple[str, ...] = ("raise", "return")

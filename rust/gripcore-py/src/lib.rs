@@ -7,11 +7,13 @@ mod batch;
 mod command;
 mod controller;
 mod convert;
+mod env_plant;
 mod errors;
 mod many;
 mod memory;
 mod output;
 mod plant;
+mod plant_batch;
 mod schema;
 mod tick;
 
@@ -416,6 +418,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<command::PyCommand>()?;
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<plant::PyFriction>()?;
+    m.add_class::<plant_batch::PyPlantBatch>()?;
     m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -6,7 +6,7 @@
 use gripcore::control::critic::ZSource;
 use gripcore::control::law::WithController;
 use gripcore::control::{Controller, ControllerKind};
-use gripcore::plant::{Internals, Plant, Reading, Simulated};
+use gripcore::plant::{Internals, Plant, Reading};
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, PlantLoop};
 use gripcore::{Params, Vector6};
@@ -16,9 +16,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::{vec6, vec6_any};
+use crate::env_plant::EnvPlant;
 use crate::tick::{core_dict, params_of};
 
-fn arr<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyAny> {
+pub fn arr<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyAny> {
     PyArray1::from_slice(py, v.as_slice()).into_any()
 }
 
@@ -26,46 +27,45 @@ fn reading_tuple<'py>(py: Python<'py>, r: &Reading) -> PyResult<Bound<'py, PyTup
     PyTuple::new(py, [arr(py, &r.q), arr(py, &r.v), arr(py, &r.lambda)])
 }
 
-fn simulated(p: &Params) -> Simulated {
-    Simulated::at_rest(*p.plant(), p.reference().start, p.sim().substeps)
-}
-
 /// gripcore's own plant: the six-axis gripper with LuGre friction and contact, at rest at
 /// the reference's start, advanced by `sim.substeps` RK4 steps per `step` under a held
-/// torque (no disturbance: that is the loop's).
+/// torque. With `environment=True` (the default) it reads with the config's sensor noise
+/// and steps under its disturbance, drawn as `simulate`'s sampled mode draws them, so a
+/// `Controller` + `Plant` loop is that mode to the last bit; `environment=False` leaves
+/// both out (for a loop that applies them itself, as `simulate(cfg, plant=...)` does).
 #[pyclass(module = "gripcore._core", name = "Plant")]
 pub struct PyPlant {
-    sim: Simulated,
-    start: Vector6,
+    plant: EnvPlant,
+    environment: bool,
 }
 
 #[pymethods]
 impl PyPlant {
     #[new]
-    fn new(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (cfg, environment = true))]
+    fn new(py: Python<'_>, cfg: &Bound<'_, PyAny>, environment: bool) -> PyResult<Self> {
         let p = params_of(py, &core_dict(py, cfg)?, "")?;
         Ok(PyPlant {
-            sim: simulated(&p),
-            start: p.reference().start,
+            plant: EnvPlant::new(&p, environment),
+            environment,
         })
     }
 
-    /// Back at rest at the start (of `cfg`'s gripper and path, if given); the sensors.
-    #[pyo3(signature = (cfg = None))]
+    /// Back at rest at the start (of `cfg`'s gripper and path, if given), the clock at 0
+    /// and the noise generator at `seed` (default: the config's `sim.seed`); the sensors.
+    #[pyo3(signature = (cfg = None, seed = None))]
     fn reset<'py>(
         &mut self,
         py: Python<'py>,
         cfg: Option<&Bound<'py, PyAny>>,
+        seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        match cfg.filter(|c| !c.is_none()) {
-            Some(c) => {
-                let p = params_of(py, &core_dict(py, c)?, "")?;
-                self.sim = simulated(&p);
-                self.start = p.reference().start;
-            }
-            None => self.sim = Simulated::at_rest(self.sim.gripper, self.start, self.sim.substeps),
+        if let Some(c) = cfg.filter(|c| !c.is_none()) {
+            let p = params_of(py, &core_dict(py, c)?, "")?;
+            self.plant = EnvPlant::new(&p, self.environment);
         }
-        reading_tuple(py, &self.sim.read())
+        self.plant.reset(self.environment, seed);
+        reading_tuple(py, &self.plant.read())
     }
 
     /// Advance `dt` seconds holding `tau` (N, an array of 6); the sensors after.
@@ -76,50 +76,69 @@ impl PyPlant {
         dt: f64,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let tau = vec6(tau, "tau")?;
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(PyValueError::new_err(format!(
-                "dt must be a finite number of seconds > 0, got {dt}"
-            )));
-        }
-        self.sim.step(&tau, dt);
-        reading_tuple(py, &self.sim.read())
+        check_dt(dt)?;
+        self.plant.step(&tau, dt);
+        reading_tuple(py, &self.plant.read())
     }
 
-    /// The sensors now: `(q, v, force)`.
+    /// The sensors now: `(q, v, force)` (with this period's noise, if the environment is on).
     fn read<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        reading_tuple(py, &self.sim.read())
+        reading_tuple(py, &self.plant.read())
     }
 
     /// What no sensor measures: `(z, friction)`, the bristle state (m) and friction force (N).
     fn internals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let i = self.sim.internals().unwrap_or(Internals {
+        let i = self.plant.sim.internals().unwrap_or(Internals {
             z: Vector6::zeros(),
             friction: Vector6::zeros(),
         });
         PyTuple::new(py, [arr(py, &i.z), arr(py, &i.friction)])
     }
 
+    /// Whether the config's sensor noise and disturbance are applied.
+    #[getter]
+    fn environment(&self) -> bool {
+        self.environment
+    }
+
+    /// Time of the next period's start, s (the sum of the `dt`s stepped since `reset`).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.plant.time()
+    }
+
     /// The axis masses `M` (3.7a), kg.
     #[getter]
     fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        arr(py, &self.sim.gripper.mass)
+        arr(py, &self.plant.sim.gripper.mass)
     }
 
     /// RK4 steps per `step`.
     #[getter]
     fn substeps(&self) -> u32 {
-        self.sim.substeps
+        self.plant.sim.substeps
     }
 
     /// The full state: `q`, `v`, `z`.
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("q", arr(py, &self.sim.state.q))?;
-        d.set_item("v", arr(py, &self.sim.state.v))?;
-        d.set_item("z", arr(py, &self.sim.state.z))?;
+        let x = &self.plant.sim.state;
+        d.set_item("q", arr(py, &x.q))?;
+        d.set_item("v", arr(py, &x.v))?;
+        d.set_item("z", arr(py, &x.z))?;
         Ok(d)
     }
+}
+
+/// `dt` must be a finite number of seconds > 0.
+pub fn check_dt(dt: f64) -> PyResult<()> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "dt must be a finite number of seconds > 0, got {dt}"
+        )));
+    }
+    Ok(())
 }
 
 /// The configured LuGre law (3.2), (3.3), computed by the core, for plants that have none.

@@ -3,7 +3,7 @@
 //! driver would meet real hardware.
 
 use super::{Gripper, Internals, Plant, PlantState, Reading};
-use crate::integrate::rk4;
+use crate::integrate::{rk4, rk4_with_k1};
 use crate::Vector6;
 
 /// The simulated gripper and its state.
@@ -24,6 +24,38 @@ impl Simulated {
             gripper,
             state: PlantState::at_rest(q0),
             substeps: substeps.max(1),
+        }
+    }
+}
+
+impl Simulated {
+    /// One control period of `dt` s from time `t` under the held `tau`, with the
+    /// disturbance `tau_d(s)` (3.1) evaluated at the time `s` of every RK4 stage: the steps
+    /// and stage times of the closed loop's `sampled` mode, operation for operation, so a
+    /// loop of this and the controller's update is that mode to the last bit with a
+    /// disturbance too. With `tau_d = 0` it is [`Plant::step`].
+    pub fn step_disturbed(
+        &mut self,
+        tau: &Vector6,
+        dt: f64,
+        t: f64,
+        tau_d: impl Fn(f64) -> Vector6,
+    ) {
+        let g = self.gripper;
+        let h = dt / f64::from(self.substeps);
+        for j in 0..self.substeps {
+            let t0 = t + f64::from(j) * h;
+            // k1 at the end of the last substep, at its time (as the sampled loop has it).
+            let at = if j == 0 {
+                t
+            } else {
+                (t + f64::from(j - 1) * h) + h
+            };
+            let x = self.state;
+            let k1 = g.derivative(&x, &g.eval(&x), tau, &tau_d(at));
+            self.state = rk4_with_k1(&x, h, k1, |c, y| {
+                g.derivative(y, &g.eval(y), tau, &tau_d(t0 + c))
+            });
         }
     }
 }

@@ -1,0 +1,196 @@
+//! `PlantBatch`: `n` of gripcore's own plants stepped in one call, inputs and outputs of
+//! shape `(n, 6)`, the GIL released and the plants shared out over threads: the stepping
+//! of a vector environment. Each plant is a `Plant` (its environment included), so row
+//! `i` of a batch is what `Plant(cfgs[i])` gives.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use gripcore::plant::Reading;
+use gripcore::Vector6;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::arrays::rows;
+use crate::env_plant::EnvPlant;
+use crate::plant::check_dt;
+use crate::tick::{array, core_dict, params_of};
+
+/// Plants per thread below which a step runs on the calling thread alone.
+const PER_THREAD: usize = 8;
+
+/// `n` plants stepped together.
+#[pyclass(module = "gripcore._core", name = "PlantBatch")]
+pub struct PyPlantBatch {
+    plants: Vec<EnvPlant>,
+    environment: bool,
+    threads: usize,
+}
+
+fn readings<'py>(py: Python<'py>, plants: &[EnvPlant]) -> PyResult<Bound<'py, PyTuple>> {
+    let n = plants.len();
+    let (mut q, mut v, mut f) = (
+        Vec::with_capacity(6 * n),
+        Vec::with_capacity(6 * n),
+        Vec::with_capacity(6 * n),
+    );
+    for p in plants {
+        let r: Reading = p.read();
+        q.extend_from_slice(r.q.as_slice());
+        v.extend_from_slice(r.v.as_slice());
+        f.extend_from_slice(r.lambda.as_slice());
+    }
+    let axes = gripcore::AXES;
+    PyTuple::new(
+        py,
+        [
+            array(py, q, n, axes)?,
+            array(py, v, n, axes)?,
+            array(py, f, n, axes)?,
+        ],
+    )
+}
+
+fn step_all(plants: &mut [EnvPlant], tau: &[Vector6], dt: f64) {
+    for (p, t) in plants.iter_mut().zip(tau) {
+        p.step(t, dt);
+    }
+}
+
+#[pymethods]
+impl PyPlantBatch {
+    /// One plant per config of `cfgs` (each as `Plant(cfg, environment)`); `threads`:
+    /// the most threads a step uses (default: the machine's cores).
+    #[new]
+    #[pyo3(signature = (cfgs, environment = true, threads = None))]
+    fn new(
+        py: Python<'_>,
+        cfgs: &Bound<'_, PyAny>,
+        environment: bool,
+        threads: Option<usize>,
+    ) -> PyResult<Self> {
+        let mut plants = Vec::new();
+        for (i, c) in cfgs.try_iter()?.enumerate() {
+            let p = params_of(py, &core_dict(py, &c?)?, &format!("configs[{i}]: "))?;
+            plants.push(EnvPlant::new(&p, environment));
+        }
+        if plants.is_empty() {
+            return Err(PyValueError::new_err(
+                "PlantBatch needs at least one config",
+            ));
+        }
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        let threads = threads.unwrap_or(cores);
+        if threads == 0 {
+            return Err(PyValueError::new_err("threads must be >= 1"));
+        }
+        Ok(PyPlantBatch {
+            plants,
+            environment,
+            threads,
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.plants.len()
+    }
+
+    /// Every plant (or the plants of `index`, a list) back at rest, clock at 0, its noise
+    /// generator at `seeds[i]` (default: its config's `sim.seed`); the sensors of all.
+    #[pyo3(signature = (index = None, seeds = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        index: Option<Vec<usize>>,
+        seeds: Option<Vec<u64>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let n = self.plants.len();
+        let which: Vec<usize> = index.unwrap_or_else(|| (0..n).collect());
+        if let Some(s) = &seeds {
+            if s.len() != which.len() {
+                return Err(PyValueError::new_err(format!(
+                    "seeds must have one seed per plant reset ({}), got {}",
+                    which.len(),
+                    s.len()
+                )));
+            }
+        }
+        if let Some(&bad) = which.iter().find(|&&i| i >= n) {
+            return Err(PyValueError::new_err(format!(
+                "index {bad} is out of range for {n} plants"
+            )));
+        }
+        for (j, &i) in which.iter().enumerate() {
+            let seed = seeds.as_ref().and_then(|s| s.get(j).copied());
+            if let Some(p) = self.plants.get_mut(i) {
+                p.reset(self.environment, seed);
+            }
+        }
+        readings(py, &self.plants)
+    }
+
+    /// Every plant advances `dt` s holding its row of `tau` (shape `(n, 6)`, N); the
+    /// sensors after, three arrays of shape `(n, 6)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        tau: &Bound<'py, PyAny>,
+        dt: f64,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let n = self.plants.len();
+        let tau = rows(tau, "tau", n)?;
+        check_dt(dt)?;
+        let workers = self.threads.min(n.div_ceil(PER_THREAD)).max(1);
+        let plants = &mut self.plants;
+        py.detach(|| {
+            if workers <= 1 {
+                step_all(plants, &tau, dt);
+                return;
+            }
+            let size = n.div_ceil(workers);
+            // Each worker takes the next chunk when free; a thread that cannot be started
+            // leaves its chunks to the others (this one always works too).
+            let chunks: Vec<Mutex<(&mut [EnvPlant], &[Vector6])>> = plants
+                .chunks_mut(size)
+                .zip(tau.chunks(size))
+                .map(Mutex::new)
+                .collect();
+            let next = AtomicUsize::new(0);
+            let work = || loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(chunk) = chunks.get(i) else { break };
+                if let Ok(mut g) = chunk.lock() {
+                    let (p, t) = &mut *g;
+                    step_all(p, t, dt);
+                }
+            };
+            std::thread::scope(|s| {
+                for _ in 1..workers {
+                    let w = &work;
+                    let builder = std::thread::Builder::new().name("gripcore-plants".into());
+                    let _started = builder.spawn_scoped(s, w);
+                }
+                work();
+            });
+        });
+        readings(py, &self.plants)
+    }
+
+    /// The sensors of every plant now.
+    fn read<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        readings(py, &self.plants)
+    }
+
+    /// Whether the configs' sensor noise and disturbance are applied.
+    #[getter]
+    fn environment(&self) -> bool {
+        self.environment
+    }
+
+    /// Each plant's time, s (`(n,)`).
+    #[getter]
+    fn time(&self) -> Vec<f64> {
+        self.plants.iter().map(EnvPlant::time).collect()
+    }
+}
