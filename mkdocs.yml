@@ -8,6 +8,7 @@ nav:
   - Home: index.md
   - Using gripcore: usage.md
   - Presets and open values: presets.md
+  - Unknown objects, tuning, learning: tuning.md
   - The reproduction: reproduction.md
   - Example notebook: quickstart.ipynb
   - API reference:
