@@ -81,21 +81,26 @@ def test_divergence_and_damage_terminate():
     assert term and (info["diverged"] or info["damaged"]) and np.all(np.isfinite(obs))
 
 
-def test_vector_env_rows_are_the_single_env():
+@pytest.mark.parametrize("base", ["pd", "critic", None])
+def test_vector_env_rows_are_the_single_env(base):
     cfg = gripcore.presets.paper_case2("pd").replace_many({
         "sim.t_end": 0.02, "noise.force": 1e-3})
-    vec = GraspVectorEnv(3, config=cfg, objects={"contact.ks": LogUniform(100, 1000)}, threads=2)
+    vec = GraspVectorEnv(3, config=cfg, base=base, objects={"contact.ks": LogUniform(100, 1000)},
+                         threads=2)
     obs, info = vec.reset(seed=3)
     single = []
     for c in vec.episodes:
-        e = GraspEnv(c.replace("sim.seed", c.sim.seed))
+        e = GraspEnv(c, base=base)  # the episode's own object and noise seed
+        e.config = c
         e.reset(seed=0)
-        e.plant = gripcore.Plant(c)  # the episode's own seed and object
-        e.controller = gripcore.Controller(c)
-        e.reference = e.controller
-        e.q, e.v, e.force = e.plant.reset()
-        e.scales = gripcore.gym._spaces.Scales.of(c)
+        if base is None:
+            e.episode = e.config = c
         single.append(e)
+    for i, e in enumerate(single):
+        e.plant = gripcore.Plant(vec.episodes[i])
+        e.q, e.v, e.force = e.plant.reset()
+        if base is not None:
+            e.controller = e.reference = gripcore.Controller(vec.episodes[i])
     rng = np.random.default_rng(0)
     for k in range(20):
         a = rng.uniform(-1, 1, (3, 6))
@@ -103,7 +108,7 @@ def test_vector_env_rows_are_the_single_env():
         for i, e in enumerate(single):
             o, r, t, tr, _ = e.step(a[i])
             np.testing.assert_array_equal(vo[i], o)
-            assert vr[i] == r and vtr[i] == tr
+            assert vr[i] == pytest.approx(r, rel=1e-12) and vtr[i] == tr
     assert vtr.all()
     vo, vr, *_ = vec.step(np.zeros((3, 6)))  # the next step is the autoreset
-    assert (vr == 0).all() and (vec.k == 0).all()
+    assert (vr == 0).all() and (np.asarray(vec.loops.taken) == 0).all()

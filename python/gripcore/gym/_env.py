@@ -10,6 +10,7 @@ the base controller :class:`gripcore.Controller`: with a zero residual an episod
 
 from __future__ import annotations
 
+import math
 from typing import Any, Mapping
 
 import gymnasium
@@ -21,7 +22,7 @@ from .._sources import coerce_config
 from ..config import Config
 from ..paper import presets
 from ..sample import Distribution, draw
-from ._spaces import N_OBS, Scales, observe, reward
+from ._spaces import N_OBS, Scales, reward, reward_one
 
 __all__ = ["BASES", "DAMAGE_DEPTH", "GraspEnv", "episode_config"]
 
@@ -67,15 +68,27 @@ def prepare(config: Any, base: str | None) -> tuple[Config, int, float]:
     return cfg, int(plan["steps"]), float(plan["period"])
 
 
+class Lists:
+    """The reward's constants as Python lists (one env's step computes without numpy)."""
+
+    __slots__ = ("band", "lambda_d", "points")
+
+    def __init__(self, points: list[float], lambda_d: list[float], band: float) -> None:
+        self.points, self.lambda_d, self.band = points, lambda_d, band
+
+
 def judge(s: Scales, q: np.ndarray, force: np.ndarray, q_d: np.ndarray, obs: np.ndarray,
           dt: float, depth: float) -> tuple[Any, Any, Any]:
     """Reward, diverged and damaged (rows for a batch): a diverged reading (non-finite,
     or beyond :data:`POSITION_BOUND`) scores 0 and terminates."""
-    diverged = ~(np.all(np.isfinite(obs), axis=-1) & np.all(np.abs(q) <= POSITION_BOUND, axis=-1))
-    with np.errstate(invalid="ignore", over="ignore"):
-        r = np.where(diverged, 0.0, reward(s, q, force, q_d, dt))
-        damaged = ~diverged & (np.max(q - s.points, axis=-1) > depth)
-    return r, diverged, damaged
+    # NaN compares False and inf fails the bound: no floating-point warning is raised.
+    diverged = ~(np.isfinite(obs).all(axis=-1) & (np.abs(q) <= POSITION_BOUND).all(axis=-1))
+    if diverged.any():
+        with np.errstate(invalid="ignore", over="ignore"):
+            r = np.where(diverged, 0.0, reward(s, q, force, q_d, dt))
+            damaged = ~diverged & (np.max(q - s.points, axis=-1) > depth)
+        return r, diverged, damaged
+    return reward(s, q, force, q_d, dt), diverged, np.max(q - s.points, axis=-1) > depth
 
 
 class GraspEnv(gymnasium.Env):
@@ -111,18 +124,23 @@ class GraspEnv(gymnasium.Env):
 
     def _observe(self) -> np.ndarray:
         sp = self.reference.setpoint(self.k * self.period)
-        return observe(self.scales, self.q, self.v, self.force, sp["q"], sp["lambda_d"])
+        self.q_d = sp["q"]
+        raw = np.concatenate((self.q, self.v, self.force, self.q_d, sp["lambda_d"]))
+        return (raw - self._offset) * self._inv
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         super().reset(seed=seed)
         obj = (options or {}).get("object", self.objects)
         cfg = episode_config(self.config, obj, self.np_random)
         self.episode = cfg
-        self.scales = Scales.of(cfg)
+        self.scales = s = Scales.of(cfg)
+        self._offset, self._inv, self._points = s.offset, s.inv, s.points.tolist()
+        self._rs = Lists(s.points.tolist(), s.lambda_d.tolist(), s.band)
         kind = cfg.get("controller.kind")
         self.controller = _core.Controller(cfg) if self.base is not None else None
         self.reference = self.controller or _core.Controller(cfg)  # its setpoint(t) only
         self.pass_z = kind == "critic" and cfg.get("controller.z_source") == "true"
+        self.pass_friction = kind == "exact"
         self.plant = _core.Plant(cfg)
         self.q, self.v, self.force = self.plant.reset()
         self.k = 0
@@ -131,24 +149,37 @@ class GraspEnv(gymnasium.Env):
     def step(self, action: Any) -> Any:
         if self.episode is None:
             raise RuntimeError("call reset() before step()")
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(6), -1.0, 1.0)
-        t = self.k * self.period
+        a = action
+        if not (type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (6,)):
+            a = np.asarray(action, dtype=np.float64).reshape(6)
+        al = a.tolist()
+        lo, hi = min(al), max(al)
+        if lo < -1.0 or hi > 1.0 or lo != lo or hi != hi:
+            a = np.clip(np.nan_to_num(a), -1.0, 1.0)
+        zero = lo == 0.0 and hi == 0.0
         if self.controller is not None:
-            z, friction = self.plant.internals()
-            cmd = self.controller.update(t, self.q, self.v, self.force,
+            z = friction = None
+            if self.pass_z or self.pass_friction:
+                z, friction = self.plant.internals()
+            cmd = self.controller.update(self.k * self.period, self.q, self.v, self.force,
                                          z=z if self.pass_z else None, friction=friction)
-            tau = cmd.tau if not a.any() else cmd.tau + self.action_scale * a
+            tau = cmd.tau if zero else cmd.tau + self.action_scale * a
         else:
             tau = self.action_scale * a
         self.q, self.v, self.force = self.plant.step(tau, self.period)
         self.k += 1
         obs = self._observe()
-        q_d = self.reference.setpoint(self.k * self.period)["q"]
-        r, diverged, damaged = judge(self.scales, self.q, self.force, q_d, obs, self.period,
-                                     self.damage_depth)
-        diverged, damaged = bool(diverged), bool(damaged)
-        truncated = self.k >= self.steps
-        info = {"t": self.k * self.period, "tau": tau, "diverged": diverged, "damaged": damaged}
+        q, f = self.q.tolist(), self.force.tolist()
+        diverged = not (all(abs(x) <= POSITION_BOUND for x in q)  # False for NaN too
+                        and all(map(math.isfinite, self.v.tolist()))
+                        and all(map(math.isfinite, f)))
+        damaged = False
         if diverged:
+            r = 0.0
             obs = np.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)
-        return obs, float(r), bool(diverged or damaged), bool(truncated and not (diverged or damaged)), info
+        else:
+            r = reward_one(self._rs, q, f, self.q_d.tolist(), self.period)
+            damaged = max(x - p for x, p in zip(q, self._points)) > self.damage_depth
+        ended = diverged or damaged
+        info = {"t": self.k * self.period, "tau": tau, "diverged": diverged, "damaged": damaged}
+        return obs, r, ended, (self.k >= self.steps) and not ended, info

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..config import Config
 
-__all__ = ["N_OBS", "Scales", "observe", "reward", "stack"]
+__all__ = ["N_OBS", "Scales", "observe", "reward", "reward_one", "stack"]
 
 N_OBS = 30
 """Numbers in an observation."""
@@ -54,6 +54,19 @@ class Scales:
     band: Any
     lambda_d: np.ndarray
     points: np.ndarray
+
+    @property
+    def offset(self) -> np.ndarray:
+        """What the observation subtracts: the start from ``q`` and ``q_d``, else 0."""
+        z = np.zeros_like(self.start)
+        return np.concatenate([self.start, z, z, self.start, z], axis=-1)
+
+    @property
+    def inv(self) -> np.ndarray:
+        """What the observation multiplies by: one over each block's scale."""
+        one = np.ones_like(self.start)
+        return np.concatenate([one / self.length, one / self.speed, one / self.force,
+                               one / self.length, one / self.force], axis=-1)
 
     @classmethod
     def of(cls, cfg: Config) -> Scales:
@@ -92,12 +105,23 @@ def stack(scales: list[Scales]) -> Scales:
 
 
 def observe(s: Scales, q: np.ndarray, v: np.ndarray, force: np.ndarray,
-            q_d: np.ndarray, lambda_d: np.ndarray) -> np.ndarray:
-    """The scaled observation (rows of shape ``(..., 30)`` for batches)."""
-    return np.concatenate([
-        (q - s.start) / s.length, v / s.speed, force / s.force,
-        (q_d - s.start) / s.length, lambda_d / s.force,
-    ], axis=-1)
+            q_d: np.ndarray, lambda_d: np.ndarray, offset: Any = None, inv: Any = None
+            ) -> np.ndarray:
+    """The scaled observation (rows of shape ``(..., 30)`` for batches); ``offset`` and
+    ``inv``: :attr:`Scales.offset` and :attr:`Scales.inv`, when the caller keeps them."""
+    raw = np.concatenate((q, v, force, q_d, lambda_d), axis=-1)
+    return (raw - (s.offset if offset is None else offset)) * (s.inv if inv is None else inv)
+
+
+def reward_one(s: Scales, q: Any, force: Any, q_d: Any, dt: float) -> float:
+    """:func:`reward` of one period from lists of six floats (no numpy: one env's step);
+    ``s`` holds ``points`` and ``lambda_d`` as lists and ``band``."""
+    pts, lam = s.points, s.lambda_d  # lists (``gripcore.gym._env.Lists``)
+    err = max(abs(a - b) for a, b in zip(q, q_d))
+    depth = max(max(a - p for a, p in zip(q, pts)), 0.0)
+    ferr = sum(abs(f - d) for f, d in zip(force, lam)) / 6.0
+    desired = sum(lam) / 6.0 or 1.0
+    return -dt * (err / s.band + ferr / desired + depth / s.band)
 
 
 def reward(s: Scales, q: np.ndarray, force: np.ndarray, q_d: np.ndarray, dt: float) -> np.ndarray:

@@ -9,6 +9,7 @@ mod controller;
 mod convert;
 mod env_plant;
 mod errors;
+mod grasp_batch;
 mod many;
 mod memory;
 mod output;
@@ -419,6 +420,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plant::PyPlant>()?;
     m.add_class::<plant::PyFriction>()?;
     m.add_class::<plant_batch::PyPlantBatch>()?;
+    m.add_class::<grasp_batch::PyGraspBatch>()?;
     m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -274,6 +274,11 @@ impl Tick {
 
     /// The update, once checked.
     pub(crate) fn apply(&mut self, x: &Inputs) -> PyResult<CoreCommand> {
+        self.apply_core(x).map_err(clock_error)
+    }
+
+    /// [`Tick::apply`] without Python: for threads that run without the GIL.
+    pub(crate) fn apply_core(&mut self, x: &Inputs) -> Result<CoreCommand, ClockError> {
         let truth = Truth {
             z: x.z.unwrap_or_else(Vector6::zeros),
             friction: x.friction.unwrap_or_else(Vector6::zeros),
@@ -286,7 +291,7 @@ impl Tick {
         if let Law::Critic(c) = &mut self.law {
             c.sampled.controller.params.z_source = z_source;
         }
-        each!(&mut self.law, c => c.update_at(x.t, &x.m, &truth, &s)).map_err(clock_error)
+        each!(&mut self.law, c => c.update_at(x.t, &x.m, &truth, &s))
     }
 
     pub(crate) fn reset(&mut self) {
