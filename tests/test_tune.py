@@ -167,3 +167,17 @@ def test_cli_tune_writes_the_best_config(tmp_path):
     study = optuna.load_study(study_name="gripcore", storage=f"sqlite:///{db}")
     assert best.get("controller.Kv") == study.best_params["controller.Kv"]
     assert main(["tune", "paper_case2", "--trials", "0"]) == 2
+
+
+def test_history_and_importance_plots():
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    tr = quiet(tune, STIFF, objective="tracking", trials=6, seed=2, progress=False)
+    ax = tr.plot_history()
+    ys = np.concatenate([line.get_ydata() for line in ax.get_lines()] or
+                        [c.get_offsets()[:, 1] for c in ax.collections])
+    assert np.isclose(ys, tr.best_value).any()
+    names = {t.get_text() for t in tr.plot_importances().get_yticklabels()}
+    assert names == set(tr.space)

@@ -88,3 +88,32 @@ impl Plant for Simulated {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+
+    fn plant() -> Simulated {
+        let p = Config::default().validate().unwrap();
+        Simulated::at_rest(*p.plant(), p.reference().start, p.sim().substeps)
+    }
+
+    /// Without a disturbance the disturbed step is the plain one, to the bit; a constant
+    /// disturbance `d` acts as the torque `-d`, to rounding (the terms are summed in
+    /// another order).
+    #[test]
+    fn step_disturbed_is_step_without_a_disturbance() {
+        let (mut a, mut b, mut c) = (plant(), plant(), plant());
+        let tau = Vector6::new(0.3, -0.2, 0.1, 0.05, -0.4, 0.2);
+        let d = Vector6::repeat(0.07);
+        for k in 0..50 {
+            a.step(&tau, 1e-3);
+            b.step_disturbed(&tau, 1e-3, k as f64 * 1e-3, |_| Vector6::zeros());
+            c.step_disturbed(&(tau + d), 1e-3, k as f64 * 1e-3, |_| d);
+        }
+        assert_eq!(a.state, b.state);
+        assert!((a.state.q - c.state.q).amax() < 1e-15);
+        assert!((a.state.v - c.state.v).amax() < 1e-13);
+    }
+}
