@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..config import Config
+from ..paper.claims import BAND_PERCENT
 
 __all__ = ["N_OBS", "Scales", "observe", "reward", "reward_one", "stack"]
 
@@ -83,7 +84,7 @@ class Scales:
             length=length,
             speed=length / float(cfg.get("reference.duration")),
             force=float(lam.max()) or 1.0,
-            band=0.02 * span if span > 0 else 1e-6,
+            band=BAND_PERCENT / 100 * span if span > 0 else 1e-6,
             lambda_d=lam,
             points=points,
         )
