@@ -9,6 +9,7 @@ nav:
   - Installing: install.md
   - Using gripcore: usage.md
   - Presets and open values: presets.md
+  - Unknown objects, tuning, learning: tuning.md
   - The reproduction: reproduction.md
   - Design: design.md
   - Example notebook: quickstart.ipynb

@@ -3,7 +3,7 @@
 //! driver would meet real hardware.
 
 use super::{Gripper, Internals, Plant, PlantState, Reading};
-use crate::integrate::rk4;
+use crate::integrate::{rk4, rk4_with_k1};
 use crate::Vector6;
 
 /// The simulated gripper and its state.
@@ -24,6 +24,38 @@ impl Simulated {
             gripper,
             state: PlantState::at_rest(q0),
             substeps: substeps.max(1),
+        }
+    }
+}
+
+impl Simulated {
+    /// One control period of `dt` s from time `t` under the held `tau`, with the
+    /// disturbance `tau_d(s)` (3.1) evaluated at the time `s` of every RK4 stage: the steps
+    /// and stage times of the closed loop's `sampled` mode, operation for operation, so a
+    /// loop of this and the controller's update is that mode to the last bit with a
+    /// disturbance too. With `tau_d = 0` it is [`Plant::step`].
+    pub fn step_disturbed(
+        &mut self,
+        tau: &Vector6,
+        dt: f64,
+        t: f64,
+        tau_d: impl Fn(f64) -> Vector6,
+    ) {
+        let g = self.gripper;
+        let h = dt / f64::from(self.substeps);
+        for j in 0..self.substeps {
+            let t0 = t + f64::from(j) * h;
+            // k1 at the end of the last substep, at its time (as the sampled loop has it).
+            let at = if j == 0 {
+                t
+            } else {
+                (t + f64::from(j - 1) * h) + h
+            };
+            let x = self.state;
+            let k1 = g.derivative(&x, &g.eval(&x), tau, &tau_d(at));
+            self.state = rk4_with_k1(&x, h, k1, |c, y| {
+                g.derivative(y, &g.eval(y), tau, &tau_d(t0 + c))
+            });
         }
     }
 }
@@ -54,5 +86,34 @@ impl Plant for Simulated {
             z: self.state.z,
             friction: self.gripper.eval(&self.state).friction,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+
+    fn plant() -> Simulated {
+        let p = Config::default().validate().unwrap();
+        Simulated::at_rest(*p.plant(), p.reference().start, p.sim().substeps)
+    }
+
+    /// Without a disturbance the disturbed step is the plain one, to the bit; a constant
+    /// disturbance `d` acts as the torque `-d`, to rounding (the terms are summed in
+    /// another order).
+    #[test]
+    fn step_disturbed_is_step_without_a_disturbance() {
+        let (mut a, mut b, mut c) = (plant(), plant(), plant());
+        let tau = Vector6::new(0.3, -0.2, 0.1, 0.05, -0.4, 0.2);
+        let d = Vector6::repeat(0.07);
+        for k in 0..50 {
+            a.step(&tau, 1e-3);
+            b.step_disturbed(&tau, 1e-3, k as f64 * 1e-3, |_| Vector6::zeros());
+            c.step_disturbed(&(tau + d), 1e-3, k as f64 * 1e-3, |_| d);
+        }
+        assert_eq!(a.state, b.state);
+        assert!((a.state.q - c.state.q).amax() < 1e-15);
+        assert!((a.state.v - c.state.v).amax() < 1e-13);
     }
 }
