@@ -80,7 +80,7 @@ class ConfigError(ValueError):
 
 def schema() -> list[SchemaEntry]:
     """Every configuration field in TOML order (sections gripper, friction, contact,
-    reference, force, controller, observer, disturbance, noise, sim): its kind, shape,
+    reference, force, controller, observer, disturbance, noise, sim, object): its kind, shape,
     default, unit, one-line description, rule and, for a ``"word"``, the words it takes.
     An optional field's ``None`` means the default derived from the field named in
     ``derived`` (``reference.end`` from ``contact.points``, ``observer.*`` from

@@ -229,6 +229,7 @@ fn copy_section(to: &mut Config, from: &Config, index: usize) -> bool {
         Some("disturbance") => to.disturbance = from.disturbance,
         Some("noise") => to.noise = from.noise,
         Some("sim") => to.sim = from.sim,
+        Some("object") => to.object = from.object,
         _ => return false,
     }
     true

@@ -7,6 +7,7 @@
 //! here (through the bindings' `schema()` and `default_config()`); nothing else writes them.
 
 pub mod geometry;
+mod object;
 pub mod schema;
 pub mod sections;
 mod validate;
@@ -14,7 +15,7 @@ pub mod words;
 
 pub use sections::{
     ContactConfig, ControllerConfig, DisturbanceConfig, ForceConfig, FrictionConfig, GripperConfig,
-    NoiseConfig, ObserverConfig, ReferenceConfig, SimConfig,
+    NoiseConfig, ObjectConfig, ObserverConfig, ReferenceConfig, SimConfig,
 };
 pub use validate::{MAX_STEPS, MIN_DURATION};
 
@@ -45,10 +46,12 @@ pub struct Config {
     pub noise: NoiseConfig,
     /// `[sim]`.
     pub sim: SimConfig,
+    /// `[object]`.
+    pub object: ObjectConfig,
 }
 
 /// The sections' names, in TOML order.
-pub const SECTIONS: [&str; 10] = [
+pub const SECTIONS: [&str; 11] = [
     "gripper",
     "friction",
     "contact",
@@ -59,6 +62,7 @@ pub const SECTIONS: [&str; 10] = [
     "disturbance",
     "noise",
     "sim",
+    "object",
 ];
 
 /// Optional fields and the field whose value they take when unset.
@@ -83,6 +87,7 @@ pub fn schema() -> impl Iterator<Item = &'static Field> {
         DisturbanceConfig::FIELDS,
         NoiseConfig::FIELDS,
         SimConfig::FIELDS,
+        ObjectConfig::FIELDS,
     ]
     .into_iter()
     .flatten()
@@ -90,7 +95,7 @@ pub fn schema() -> impl Iterator<Item = &'static Field> {
 
 impl Config {
     /// The sections, in TOML order.
-    pub fn sections(&self) -> [&dyn Section; 10] {
+    pub fn sections(&self) -> [&dyn Section; 11] {
         [
             &self.gripper,
             &self.friction,
@@ -102,11 +107,12 @@ impl Config {
             &self.disturbance,
             &self.noise,
             &self.sim,
+            &self.object,
         ]
     }
 
     /// The sections, to write.
-    pub fn sections_mut(&mut self) -> [&mut dyn Section; 10] {
+    pub fn sections_mut(&mut self) -> [&mut dyn Section; 11] {
         [
             &mut self.gripper,
             &mut self.friction,
@@ -118,6 +124,7 @@ impl Config {
             &mut self.disturbance,
             &mut self.noise,
             &mut self.sim,
+            &mut self.object,
         ]
     }
 

@@ -8,7 +8,8 @@ use super::schema::Rule::{AtLeast, Finite, NonNegative, Positive};
 use crate::control::critic::{
     default_design_matrix, Basis, DesignMatrix, SlopeOf, Squash, ZSource,
 };
-use crate::control::{ControllerKind, ForceGate};
+use crate::control::{ControllerKind, ForceGate, ForceSetpoint};
+use crate::plant::object::ObjectShape;
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;
 use crate::sim::reference::ReferenceKind;
@@ -71,6 +72,7 @@ section! {
     ForceConfig = "force" {
         desired: Vector6 = all(0.5); "N", NonNegative, "desired contact force lambda_d"
         gate: ForceGate = ForceGate::Contact; "", Finite, "when the force loop acts: in contact, always as (3.24) is printed (erratum E7), or off"
+        setpoint: ForceSetpoint = ForceSetpoint::Axes; "", Finite, "what desired means: each axis's force (the paper), or each finger's normal force at its contact (its x axis's entry; needs object.shape), whose components on the two axes become their desired forces"
     }
 }
 
@@ -137,5 +139,26 @@ section! {
         log_every: u32 = 10; "", AT_LEAST_ONE, "log every n-th step (or control period)"
         seed: u64 = 0; "", Finite, "seed of the noise generator"
         switches: Switches = Switches::Locate; "", Finite, "continuous mode: locate contacts and the path's end inside a step (keeps RK4's order), or ignore them"
+    }
+}
+
+section! {
+    /// `[object]`: the object's shape and surface, when it is not the paper's six walls.
+    ObjectConfig = "object" {
+        shape: ObjectShape = ObjectShape::Axes; "", Finite, "the object: six walls at contact.points (the paper's model), or a disc, an ellipse or a box with rounded corners that the fingertips meet along its normal"
+        centre_x: f64 = 0.0; "m", Finite, "x of the object's centre (the gripper's centre at 0; finger 1 at 45 degrees)"
+        centre_y: f64 = 0.0; "m", Finite, "y of the object's centre"
+        orientation: f64 = 0.0; "rad", Finite, "rotation of the ellipse's or box's own x axis from the world's x"
+        radius: f64 = 0.03; "m", Positive, "disc: radius"
+        semi_x: f64 = 0.03; "m", Positive, "ellipse: semi-axis along its own x"
+        semi_y: f64 = 0.02; "m", Positive, "ellipse: semi-axis along its own y"
+        half_x: f64 = 0.03; "m", Positive, "box: half-size along its own x"
+        half_y: f64 = 0.02; "m", Positive, "box: half-size along its own y"
+        corner_radius: f64 = 0.003; "m", NonNegative, "box: radius of its rounded corners (at most the smaller half-size)"
+        ks: f64 = 300.0; "N/m", Positive, "contact stiffness along the normal: f_n = ks delta + damping delta'"
+        damping: f64 = 0.0; "N s/m", NonNegative, "contact damping along the normal (it never pulls)"
+        mu: f64 = 0.0; "", NonNegative, "surface friction coefficient: regularised Coulomb, f_t = -mu f_n v_t / sqrt(v_t^2 + slip_velocity^2)"
+        slip_velocity: f64 = 1e-3; "m/s", Positive, "regularising slip velocity of the surface friction"
+        preload: f64 = 0.0; "m", NonNegative, "the reference path ends this far past each finger's contact, along its approach line"
     }
 }

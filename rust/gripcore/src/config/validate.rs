@@ -215,6 +215,10 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
     if !errors.is_empty() {
         return Err(errors);
     }
+    let object = super::object::object(c, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
 
     let f = &c.friction;
     let friction = match f.model {
@@ -246,15 +250,19 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
             contact: Contact {
                 ks: c.contact.ks,
                 points: c.contact.points,
+                object: object.as_ref().map(|o| o.contact),
             },
         },
         reference: Reference {
             kind: c.reference.kind,
             start: c.reference.start,
-            end: c.reference.end.unwrap_or(c.contact.points),
+            end: object
+                .as_ref()
+                .map_or(c.reference.end.unwrap_or(c.contact.points), |o| o.end),
             duration: c.reference.duration,
         },
-        lambda_d: c.force.desired,
+        lambda_d: object.as_ref().map_or(c.force.desired, |o| o.lambda_d),
+        approach: object.as_ref().map(|o| o.approach),
         controller: ControllerParams {
             kind: k.kind,
             gains: PositionGains {

@@ -3,7 +3,8 @@
 
 use super::schema::{FieldMut, FieldRef, Kind, Value, Word};
 use crate::control::critic::{Basis, SlopeOf, Squash, ZSource};
-use crate::control::{ControllerKind, ForceGate};
+use crate::control::{ControllerKind, ForceGate, ForceSetpoint};
+use crate::plant::object::ObjectShape;
 use crate::plant::{FrictionModel, FrictionSign, MassFormula};
 use crate::sim::disturbance::DisturbanceKind;
 use crate::sim::reference::ReferenceKind;
@@ -72,4 +73,6 @@ words! {
     DisturbanceKind { "none" => None, "constant" => Constant, "sine" => Sine, "noise" => Noise }
     Mode { "continuous" => Continuous, "sampled" => Sampled }
     Switches { "locate" => Locate, "ignore" => Ignore }
+    ObjectShape { "axes" => Axes, "disc" => Disc, "ellipse" => Ellipse, "box" => Box }
+    ForceSetpoint { "axes" => Axes, "normal" => Normal }
 }

@@ -14,6 +14,17 @@ pub enum ForceGate {
     Off,
 }
 
+/// What `force.desired` means (`force.setpoint`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceSetpoint {
+    /// The desired force of each axis, as the paper sets it.
+    Axes,
+    /// The desired normal force of each finger (on its x axis's entry; its y entry must
+    /// be the same); each axis's desired force is that force's component on it at the
+    /// finger's contact normal. Needs an object shape.
+    Normal,
+}
+
 /// Proportional force loop with its gate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceLoop<T: Real = f64> {

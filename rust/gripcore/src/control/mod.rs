@@ -29,7 +29,7 @@ pub mod weight_stages;
 use crate::integrate::State;
 use crate::{Real, Vec6};
 
-pub use force::{ForceGate, ForceLoop};
+pub use force::{ForceGate, ForceLoop, ForceSetpoint};
 pub use law::{ControllerKind, ControllerParams};
 pub use position::{f_of_h, Errors, PositionGains};
 pub use signals::{Command, Desired, Measurement, Setpoint, Truth};

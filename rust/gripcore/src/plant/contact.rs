@@ -1,5 +1,6 @@
-//! The contact / force-sensor law of Section IV.
+//! The contact / force-sensor law of Section IV, or a shaped object along its normal.
 
+use super::object::ObjectContact;
 use crate::Vector6;
 
 /// Object contact: in each axis's own frame the finger approaches its contact point `qs`
@@ -10,10 +11,23 @@ pub struct Contact {
     pub ks: Vector6,
     /// Contact points `qs`, m, per axis.
     pub points: Vector6,
+    /// A shaped object (`object.shape` other than `"axes"`), which then replaces the
+    /// per-axis walls: the fingertips meet its outline along its normal.
+    pub object: Option<ObjectContact>,
 }
 
 impl Contact {
-    /// Contact force `lambda` (Section IV), N.
+    /// Contact force `lambda` at positions `q` and velocities `v`, N: the walls' (Section
+    /// IV), or a shaped object's components on the axes.
+    #[inline(always)]
+    pub fn force_at(&self, q: &Vector6, v: &Vector6) -> Vector6 {
+        match &self.object {
+            None => self.force(q),
+            Some(o) => o.force_on_side(q, v, &o.touching(q)).0,
+        }
+    }
+
+    /// Contact force `lambda` of the walls (Section IV), N.
     #[inline(always)]
     pub fn force(&self, q: &Vector6) -> Vector6 {
         let mut lambda = Vector6::zeros();
@@ -30,6 +44,9 @@ impl Contact {
     /// Which axes are in contact at `q`: `q > qs` where `ks > 0`.
     #[inline(always)]
     pub fn touching(&self, q: &Vector6) -> [bool; crate::AXES] {
+        if let Some(o) = &self.object {
+            return o.touching(q);
+        }
         let mut on = [false; crate::AXES];
         let inputs = q
             .as_slice()
@@ -46,7 +63,15 @@ impl Contact {
     /// meets the contact needs), else 0; and what the force sensor reads, the same but at
     /// least the smallest positive number where touching (so the force gate sees contact).
     #[inline(always)]
-    pub fn force_on_side(&self, q: &Vector6, touching: &[bool; crate::AXES]) -> (Vector6, Vector6) {
+    pub fn force_on_side(
+        &self,
+        q: &Vector6,
+        v: &Vector6,
+        touching: &[bool; crate::AXES],
+    ) -> (Vector6, Vector6) {
+        if let Some(o) = &self.object {
+            return o.force_on_side(q, v, touching);
+        }
         let (mut lambda, mut sensed) = (Vector6::zeros(), Vector6::zeros());
         let inputs = touching.iter().zip(
             q.as_slice()
@@ -63,10 +88,24 @@ impl Contact {
         (lambda, sensed)
     }
 
-    /// Penetration `max(q - qs, 0)` per axis, m.
+    /// Penetration `max(q - qs, 0)` per axis (a shaped object: its finger's), m.
     #[inline(always)]
     pub fn penetration(&self, q: &Vector6) -> Vector6 {
-        (q - self.points).map(|d| d.max(0.0))
+        match &self.object {
+            None => (q - self.points).map(|d| d.max(0.0)),
+            Some(o) => o.penetration(q),
+        }
+    }
+
+    /// How far past its contact each axis is, m (`> 0` touching): `q - qs`, or for a
+    /// shaped object its finger's depth into it; the function whose sign change a step
+    /// locates.
+    #[inline(always)]
+    pub fn gaps(&self, q: &Vector6) -> Vector6 {
+        match &self.object {
+            None => q - self.points,
+            Some(o) => o.depths(q),
+        }
     }
 }
 
@@ -79,6 +118,7 @@ mod tests {
         let c = Contact {
             ks: Vector6::repeat(300.0),
             points: Vector6::repeat(0.02),
+            object: None,
         };
         let q = Vector6::from_column_slice(&[0.0, 0.019_999, 0.02, 0.021, 0.03, -1.0]);
         let l = c.force(&q);

@@ -98,7 +98,7 @@ impl Gripper {
     pub fn eval(&self, x: &PlantState) -> PlantEval {
         let (friction, z_dot) = self.friction.eval(&x.v, &x.z);
         PlantEval {
-            lambda: self.contact.force(&x.q),
+            lambda: self.contact.force_at(&x.q, &x.v),
             friction,
             z_dot,
         }

@@ -9,6 +9,7 @@ pub mod contact;
 pub mod friction;
 pub mod gripper;
 pub mod mass;
+pub mod object;
 pub mod simulated;
 
 pub use contact::Contact;

@@ -33,7 +33,7 @@ impl Plant for Simulated {
         Reading {
             q: self.state.q,
             v: self.state.v,
-            lambda: self.gripper.contact.force(&self.state.q),
+            lambda: self.gripper.contact.force_at(&self.state.q, &self.state.v),
         }
     }
 

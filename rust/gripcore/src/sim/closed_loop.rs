@@ -177,7 +177,7 @@ impl<C: Controller> Model<C> {
     #[inline(always)]
     fn sense(&self, t: f64, x: &PlantState, draw: &Draw, modes: &Modes) -> Sensed {
         let (friction, z_dot) = self.plant.friction.eval(&x.v, &x.z);
-        let (lambda, sensed) = self.plant.contact.force_on_side(&x.q, &modes.touching);
+        let (lambda, sensed) = self.plant.contact.force_on_side(&x.q, &x.v, &modes.touching);
         let plant = PlantEval {
             lambda,
             friction,

@@ -5,6 +5,7 @@ use super::disturbance::{Disturbance, SensorNoise};
 use super::reference::Reference;
 use super::switches::Switches;
 use crate::control::ControllerParams;
+use crate::plant::object::approach::Approach;
 use crate::plant::Gripper;
 use crate::Vector6;
 
@@ -94,6 +95,7 @@ pub struct Params {
     pub(crate) disturbance: Disturbance,
     pub(crate) noise: SensorNoise,
     pub(crate) sim: SimParams,
+    pub(crate) approach: Option<Approach>,
 }
 
 impl Params {
@@ -124,5 +126,9 @@ impl Params {
     /// Timing.
     pub fn sim(&self) -> &SimParams {
         &self.sim
+    }
+    /// The fingers' contacts with a shaped object (`None`: the paper's walls).
+    pub fn approach(&self) -> Option<&Approach> {
+        self.approach.as_ref()
     }
 }

@@ -115,23 +115,19 @@ impl<C: Controller> Model<C> {
                 if end.get(i) == modes.touching.get(i) {
                     continue;
                 }
-                let (Some(&qs), Some(&q0), Some(&q1)) =
-                    (contact.points.get(i), x.0.q.get(i), full.0.q.get(i))
-                else {
+                // The gap past the contact (q - qs, or a finger's depth into an object).
+                let gap = |q: &crate::Vector6| contact.gaps(q).get(i).copied();
+                let (Some(g0), Some(g1)) = (gap(&x.0.q), gap(&full.0.q)) else {
                     continue;
                 };
                 let g = |tau: f64| {
-                    self.frozen_step(t, tau, &x, draw, modes)
-                        .0
-                        .q
-                        .get(i)
-                        .map_or(0.0, |q| q - qs)
+                    gap(&self.frozen_step(t, tau, &x, draw, modes).0.q).unwrap_or(0.0)
                 };
                 // Already across at the start (the last step ended on the switch): now.
-                *tau = if (q0 > qs) == (q1 > qs) {
+                *tau = if (g0 > 0.0) == (g1 > 0.0) {
                     0.0
                 } else {
-                    locate(g, (0.0, q0 - qs), (h, q1 - qs), LOCATE_TOLERANCE * h)
+                    locate(g, (0.0, g0), (h, g1), LOCATE_TOLERANCE * h)
                 };
             }
             let first = at.iter().copied().fold(path_at, f64::min).min(h);
