@@ -158,6 +158,13 @@ class Result:
         self.metrics: dict[str, float | np.ndarray] = metrics
         self.divergence: dict[str, Any] | None = divergence
         self.warnings: tuple[str, ...] = warns
+        # A shaped object: its pose and the grasp metrics (the paper's walls have neither).
+        self.object_pose: np.ndarray | None = None
+        if config.object.shape != "axes":
+            from . import grasp
+
+            self.object_pose = grasp.object_pose(self)
+            metrics.update(grasp.grasp_metrics(self))
 
     # ------------------------------------------------------------------ derived
 
@@ -321,7 +328,12 @@ class Result:
 
     def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
         """Plot ``kind``, one of :data:`gripcore.plot.KINDS`: ``"paths"``, ``"errors"``,
-        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``. Returns the Figure."""
+        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``, or ``"grasp"`` (a
+        shaped object: :func:`gripcore.plot_grasp.plot_grasp`). Returns the Figure."""
+        if kind == "grasp":
+            from .plot_grasp import plot_grasp
+
+            return plot_grasp(self, ax=ax, **kwargs)
         if kind not in _plot.KINDS:
             raise ValueError(f"kind must be one of {', '.join(_plot.KINDS)}, got {kind!r}")
         return _plot.KINDS[kind](self, ax=ax, **kwargs)

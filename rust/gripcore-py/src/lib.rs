@@ -10,6 +10,7 @@ mod convert;
 mod errors;
 mod many;
 mod memory;
+mod object;
 mod output;
 mod plant;
 mod schema;
@@ -403,6 +404,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(object::object_contacts, m)?)?;
     m.add_function(wrap_pyfunction!(available_memory, m)?)?;
     // No run polls Python once the interpreter starts to exit.
     let at_exit = wrap_pyfunction!(_at_exit, m)?;

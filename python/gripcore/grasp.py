@@ -1,0 +1,144 @@
+"""Grasp metrics of a run against a shaped object (``object.shape`` other than ``"axes"``).
+
+The geometry (fingertips, signed distances, normals, the planned contacts) is the core's,
+through ``gripcore._core.object_contacts``; this module only measures the log:
+
+- ``grasp_made_at`` (s): the first logged instant at which all three fingertips touch;
+- ``grasp_held``: the grasp was made and, from then to the end, every finger stayed in
+  contact and the object stayed within :data:`HELD_TOLERANCE` m and
+  :data:`HELD_ROTATION` rad of where it was when the grasp was made;
+- ``object_displacement`` (m) and ``object_rotation`` (rad) from its start;
+- per finger (on both its axes, as the per-axis metrics): ``contact_duration`` (s in
+  contact), ``slip_distance`` (m the tip moved along the surface while in contact),
+  ``peak_contact_force`` (N, the largest magnitude of the contact force);
+- ``force_closure`` and ``grasp_epsilon``: the Ferrari-Canny quality of the final contacts
+  (:func:`epsilon`).
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import _core
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .result import Result
+
+__all__ = ["HELD_ROTATION", "HELD_TOLERANCE", "epsilon", "grasp_metrics", "object_pose",
+           "primitive_wrenches"]
+
+HELD_TOLERANCE = 1e-3
+"""How far (m) the object may move after the grasp is made and still be held."""
+
+HELD_ROTATION = 0.05
+"""How far (rad) the object may turn after the grasp is made and still be held."""
+
+
+def primitive_wrenches(points: np.ndarray, normals: np.ndarray, mu: float,
+                       centre: np.ndarray) -> np.ndarray:
+    """The planar wrenches ``(f_x, f_y, tau / rho)`` of a unit normal force at each contact
+    along the two edges of its friction cone, ``f = -n +- mu t`` (``n`` the outward
+    normal, so the finger pushes along ``-n``; ``t`` the tangent), torques about
+    ``centre`` scaled by ``rho``, the farthest contact's distance. ``(2 k, 3)``."""
+    points = np.asarray(points, float).reshape(-1, 2)
+    normals = np.asarray(normals, float).reshape(-1, 2)
+    r = points - np.asarray(centre, float)
+    rho = float(np.max(np.hypot(r[:, 0], r[:, 1]))) or 1.0
+    out = []
+    for p, n in zip(r, normals):
+        t = np.array([-n[1], n[0]])
+        for s in (1.0, -1.0):
+            f = -n + s * mu * t
+            out.append([f[0], f[1], (p[0] * f[1] - p[1] * f[0]) / rho])
+    return np.array(out, float)
+
+
+def epsilon(wrenches: np.ndarray, tol: float = 1e-12) -> float:
+    """The Ferrari-Canny epsilon (the L1 quality: unit total normal force): the distance
+    from the origin to the boundary of the convex hull of the primitive wrenches, 0 when
+    the origin is not strictly inside (no force closure). The hull of a handful of points
+    in three dimensions, facet by facet: every plane through three of them that has all
+    the others on one side is a facet."""
+    w = np.asarray(wrenches, float)
+    best = np.inf
+    facets = 0
+    for i, j, k in combinations(range(len(w)), 3):
+        normal = np.cross(w[j] - w[i], w[k] - w[i])
+        size = np.linalg.norm(normal)
+        if size <= tol:
+            continue
+        normal /= size
+        side = (w - w[i]) @ normal
+        if np.all(side <= tol):
+            pass
+        elif np.all(side >= -tol):
+            normal, side = -normal, -side
+        else:
+            continue
+        facets += 1
+        # The normal points out of the hull: the origin lies w_i . n inside this facet.
+        best = min(best, float(w[i] @ normal))
+    if facets == 0 or not best > tol:
+        return 0.0
+    return best
+
+
+def object_pose(res: Result) -> np.ndarray:
+    """The object's pose ``(x, y, theta)`` at each logged instant, ``(n, 3)``: a fixed
+    object stays where ``object.centre_x``, ``centre_y`` and ``orientation`` put it."""
+    o = res.config.object
+    return np.tile([o.centre_x, o.centre_y, o.orientation], (len(res.t), 1)).astype(float)
+
+
+def _per_axis(per_finger: np.ndarray) -> np.ndarray:
+    return np.repeat(np.asarray(per_finger, float), 2)
+
+
+def grasp_metrics(res: Result) -> dict[str, Any]:
+    """The grasp metrics of a run against a shaped object (see the module); ``{}`` for the
+    paper's walls."""
+    geo = _core.object_contacts(res.config.to_core(), np.asarray(res.q, float).tolist())
+    if geo is None:
+        return {}
+    t = np.asarray(res.t, float)
+    tip = np.asarray(geo["tip"], float)  # (n, 3, 2)
+    dist = np.asarray(geo["distance"], float)  # (n, 3)
+    normal = np.asarray(geo["tip_normal"], float)  # (n, 3, 2)
+    touching = dist < 0.0
+    pose = res.object_pose
+    out: dict[str, Any] = {}
+    all_on = np.all(touching, axis=1)
+    made = int(np.argmax(all_on)) if all_on.any() else None
+    out["grasp_made_at"] = float(t[made]) if made is not None else float("inf")
+    moved = np.hypot(pose[:, 0] - pose[0, 0], pose[:, 1] - pose[0, 1])
+    out["object_displacement"] = float(moved[-1]) if len(t) else float("nan")
+    out["object_rotation"] = float(pose[-1, 2] - pose[0, 2]) if len(t) else float("nan")
+    held = False
+    if made is not None:
+        after = slice(made, None)
+        drift = np.hypot(pose[after, 0] - pose[made, 0], pose[after, 1] - pose[made, 1])
+        turn = np.abs(pose[after, 2] - pose[made, 2])
+        held = bool(np.all(all_on[after]) and np.all(drift <= HELD_TOLERANCE)
+                    and np.all(turn <= HELD_ROTATION))
+    out["grasp_held"] = held
+    dt = np.diff(t)
+    both = touching[1:] & touching[:-1]
+    step = tip[1:] - tip[:-1]
+    tangent = np.stack([-normal[:-1, :, 1], normal[:-1, :, 0]], axis=-1)
+    along = np.abs(np.sum(step * tangent, axis=-1))
+    out["contact_duration"] = _per_axis(np.sum(np.where(both, dt[:, None], 0.0), axis=0))
+    out["slip_distance"] = _per_axis(np.sum(np.where(both, along, 0.0), axis=0))
+    f = np.asarray(res.force, float).reshape(len(t), 3, 2)
+    out["peak_contact_force"] = _per_axis(np.max(np.hypot(f[..., 0], f[..., 1]), axis=0)
+                                          if len(t) else np.full(3, np.nan))
+    last = touching[-1] if len(t) else np.zeros(3, bool)
+    eps = 0.0
+    if last.sum() >= 2:
+        w = primitive_wrenches(tip[-1][last], normal[-1][last], res.config.object.mu, pose[-1, :2])
+        eps = epsilon(w)
+    out["force_closure"] = bool(eps > 0.0)
+    out["grasp_epsilon"] = float(eps)
+    return out
