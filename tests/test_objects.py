@@ -11,6 +11,8 @@ from gripcore.cli import main
 from gripcore.config import _toml as tomllib
 from gripcore.grasp import epsilon, primitive_wrenches
 
+pytestmark = pytest.mark.filterwarnings("ignore::gripcore.GripcoreWarning")
+
 
 def _disc(**over):
     fields = {"object.shape": "disc", "object.radius": 0.03, "sim.t_end": 11.0,

@@ -16,7 +16,7 @@ from gripcore import Config, ConfigError, _core
 from gripcore.config import SECTION_CLASSES, SECTIONS
 
 SECTION_ORDER = ("gripper", "friction", "contact", "reference", "force", "controller",
-                 "observer", "disturbance", "noise", "sim")
+                 "observer", "disturbance", "noise", "sim", "object")
 KINDS = {"float", "axis", "int", "word", "matrix"}
 
 

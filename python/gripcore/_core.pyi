@@ -155,6 +155,17 @@ def plan(cfg: dict[str, Any]) -> Plan:
         ConfigError: as :func:`validate`.
     """
 
+def object_contacts(cfg: dict[str, Any], q: list[list[float]]) -> dict[str, Any] | None:
+    """A shaped object's geometry (``None`` for ``object.shape = "axes"``): the planned
+    contacts (``point``, ``normal``: three ``[x, y]``, world, m; ``depth``: the travel along
+    each approach line, m) and, at each row of ``q`` (six positions), the fingertips
+    (``tip``), their signed distances to the outline (``distance``, < 0 inside) and the
+    outward normals there (``tip_normal``).
+
+    Raises:
+        ConfigError: as :func:`validate`.
+    """
+
 def available_memory() -> float | None:
     """Bytes of memory the machine can still give (Linux: ``MemAvailable`` plus
     ``SwapFree``), or ``None`` where that is not known."""

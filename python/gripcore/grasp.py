@@ -27,8 +27,8 @@ from . import _core
 if TYPE_CHECKING:  # pragma: no cover
     from .result import Result
 
-__all__ = ["HELD_ROTATION", "HELD_TOLERANCE", "epsilon", "grasp_metrics", "object_pose",
-           "primitive_wrenches"]
+__all__ = ["HELD_ROTATION", "HELD_TOLERANCE", "attach", "epsilon", "grasp_metrics",
+           "object_pose", "plot", "primitive_wrenches"]
 
 HELD_TOLERANCE = 1e-3
 """How far (m) the object may move after the grasp is made and still be held."""
@@ -142,3 +142,20 @@ def grasp_metrics(res: Result) -> dict[str, Any]:
     out["force_closure"] = bool(eps > 0.0)
     out["grasp_epsilon"] = float(eps)
     return out
+
+
+def attach(res: Result) -> np.ndarray | None:
+    """For a shaped object: add the grasp metrics to ``res.metrics`` and return the
+    object's pose; ``None`` (and nothing added) for the paper's walls."""
+    if res.config.object.shape == "axes":
+        return None
+    res.object_pose = object_pose(res)
+    res.metrics.update(grasp_metrics(res))
+    return res.object_pose
+
+
+def plot(res: Result, ax: Any = None, **kwargs: Any) -> Any:
+    """``res.plot("grasp")``: :func:`gripcore.plot_grasp.plot_grasp`."""
+    from .plot_grasp import plot_grasp
+
+    return plot_grasp(res, ax=ax, **kwargs)

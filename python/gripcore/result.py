@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 
 from . import _result_views as _views
+from . import grasp as _grasp
 from . import plot as _plot
 from ._atomic import atomic_file
 from ._axes import AXES, N_AXES, axis_index
@@ -158,13 +159,8 @@ class Result:
         self.metrics: dict[str, float | np.ndarray] = metrics
         self.divergence: dict[str, Any] | None = divergence
         self.warnings: tuple[str, ...] = warns
-        # A shaped object: its pose and the grasp metrics (the paper's walls have neither).
-        self.object_pose: np.ndarray | None = None
-        if config.object.shape != "axes":
-            from . import grasp
-
-            self.object_pose = grasp.object_pose(self)
-            metrics.update(grasp.grasp_metrics(self))
+        # A shaped object's pose and grasp metrics (the paper's walls have neither).
+        self.object_pose: np.ndarray | None = _grasp.attach(self)
 
     # ------------------------------------------------------------------ derived
 
@@ -331,9 +327,7 @@ class Result:
         ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``, or ``"grasp"`` (a
         shaped object: :func:`gripcore.plot_grasp.plot_grasp`). Returns the Figure."""
         if kind == "grasp":
-            from .plot_grasp import plot_grasp
-
-            return plot_grasp(self, ax=ax, **kwargs)
+            return _grasp.plot(self, ax=ax, **kwargs)
         if kind not in _plot.KINDS:
             raise ValueError(f"kind must be one of {', '.join(_plot.KINDS)}, got {kind!r}")
         return _plot.KINDS[kind](self, ax=ax, **kwargs)
