@@ -28,11 +28,14 @@ pub fn default_contact_points() -> Vector6 {
     qs
 }
 
+/// One `(x, y)` pair per finger.
+pub type FingerPairs = [[f64; 2]; 3];
+
 /// The fingers' frames in the world (the default object's centre at the origin): the
 /// world point of each finger's `q = 0`, the world direction (`+1` or `-1`) of the `+` of
 /// its two axes (towards the centre), and its approach line's unit direction (radially
 /// inward).
-pub fn finger_frames() -> ([[f64; 2]; 3], [[f64; 2]; 3], [[f64; 2]; 3]) {
+pub fn finger_frames() -> (FingerPairs, FingerPairs, FingerPairs) {
     let (mut origin, mut sign, mut line) = ([[0.0; 2]; 3], [[0.0; 2]; 3], [[0.0; 2]; 3]);
     let each = origin.iter_mut().zip(sign.iter_mut()).zip(line.iter_mut());
     for (((o, s), u), deg) in each.zip(FINGER_ANGLES_DEG) {
