@@ -124,3 +124,20 @@ def test_plot_grasp_draws_the_outline_paths_and_forces():
     assert len(ax.lines) == 2 + 3  # two outlines, three paths
     xy = ax.lines[1].get_xydata()
     assert np.abs(xy[:, 0]).max() == pytest.approx(30.0, abs=1e-9)  # half_x in mm
+
+
+@pytest.mark.parametrize("fmt", ["table", "json"])
+def test_cli_runs_a_disc_and_reports_the_grasp(capsys, fmt):
+    argv = ["run", "paper_case2", "--set", "object.shape=\"disc\"", "--set", "object.mu=0.5",
+            "--set", "force.setpoint=\"normal\"", "--set", "sim.t_end=11.0", "--format", fmt,
+            "--quiet"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    if fmt == "json":
+        import json
+
+        m = json.loads(out)["metrics"]
+        assert m["grasp_held"] is True and m["force_closure"] is True
+        assert set(m["slip_distance"]) == {"x1", "y1", "x2", "y2", "x3", "y3"}
+    else:
+        assert "grasp_held" in out and "grasp_epsilon" in out
