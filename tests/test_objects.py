@@ -105,7 +105,9 @@ def test_bad_objects_are_config_errors_naming_the_field(over, field):
 def test_config_prints_the_object_section_with_units_and_the_toml_takes_it(capsys, tmp_path):
     assert main(["config", "paper_case2", "--set", "object.shape=\"disc\""]) == 0
     out = capsys.readouterr().out
-    assert "[object]" in out and "N/m" in out
+    section = out[out.index("[object]"):]
+    assert "# slip_velocity [m/s]: regularising slip velocity" in section
+    assert "# ks [N/m]: contact stiffness along the normal" in section
     data = tomllib.loads(out)
     assert data["object"]["shape"] == "disc"
     path = tmp_path / "disc.toml"

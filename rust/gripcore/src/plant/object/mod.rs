@@ -167,15 +167,17 @@ impl ObjectContact {
         out
     }
 
-    /// Which fingers touch (`d < 0`), each on both its axes.
-    #[inline(always)]
+    /// Which fingers touch (`d < 0`), each on both its axes. Out of line, like
+    /// [`Self::force_on_side`], so the walls' path of [`super::Contact`] stays as lean as
+    /// it was.
+    #[inline(never)]
     pub fn touching(&self, q: &Vector6) -> [bool; AXES] {
         let t = self.tips(q).map(|p| self.distance(p).0 < 0.0);
         [t[0], t[0], t[1], t[1], t[2], t[2]]
     }
 
     /// How far each axis's finger is into the object, `-d` (m; > 0 touching).
-    #[inline(always)]
+    #[inline(never)]
     pub fn depths(&self, q: &Vector6) -> Vector6 {
         let d = self.tips(q).map(|p| -self.distance(p).0);
         Vector6::new(d[0], d[0], d[1], d[1], d[2], d[2])
@@ -184,7 +186,7 @@ impl ObjectContact {
     /// The contact force of each axis on its side of the contact (continued a little past
     /// the touch, as a step that meets it needs), and what the sensor reads: the same, but
     /// at least the smallest positive number where touching, as [`super::Contact`] does.
-    #[inline(always)]
+    #[inline(never)]
     pub fn force_on_side(
         &self,
         q: &Vector6,
@@ -208,7 +210,7 @@ impl ObjectContact {
     }
 
     /// Penetration `max(-d, 0)` of each finger, on both its axes, m.
-    #[inline(always)]
+    #[inline(never)]
     pub fn penetration(&self, q: &Vector6) -> Vector6 {
         self.depths(q).map(|d| d.max(0.0))
     }
