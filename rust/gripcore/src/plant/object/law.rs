@@ -36,8 +36,8 @@ impl ContactLaw {
     /// Tangential force `-mu f_n v_t / sqrt(v_t^2 + v_eps^2)` at slip velocity `v_t`, N.
     #[inline(always)]
     pub fn tangential(&self, f_n: f64, v_t: f64) -> f64 {
-        let v_eps = self.slip_velocity;
-        -self.mu * f_n * v_t / libm::sqrt(v_t * v_t + v_eps * v_eps)
+        // hypot: no underflow to 0 / 0 for a tiny v_eps at v_t = 0.
+        -self.mu * f_n * v_t / libm::hypot(v_t, self.slip_velocity)
     }
 }
 
