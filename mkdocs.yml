@@ -11,6 +11,7 @@ nav:
   - Presets and open values: presets.md
   - Unknown objects, tuning, learning: tuning.md
   - The reproduction: reproduction.md
+  - Objects and grasps: objects.md
   - Design: design.md
   - Example notebook: quickstart.ipynb
   - API reference:

@@ -80,7 +80,7 @@ class ConfigError(ValueError):
 
 def schema() -> list[SchemaEntry]:
     """Every configuration field in TOML order (sections gripper, friction, contact,
-    reference, force, controller, observer, disturbance, noise, sim): its kind, shape,
+    reference, force, controller, observer, disturbance, noise, sim, object): its kind, shape,
     default, unit, one-line description, rule and, for a ``"word"``, the words it takes.
     An optional field's ``None`` means the default derived from the field named in
     ``derived`` (``reference.end`` from ``contact.points``, ``observer.*`` from
@@ -150,6 +150,17 @@ def plan(cfg: dict[str, Any]) -> Plan:
     ``period`` when ``t_end`` is not a whole number of periods, so that the run ends at
     ``t_end`` exactly), ``substeps``, ``end`` (s), ``samples`` (logged: ``t = 0``, every
     ``log_every``-th step and the last), ``log_bytes`` and ``warnings``.
+
+    Raises:
+        ConfigError: as :func:`validate`.
+    """
+
+def object_contacts(cfg: dict[str, Any], q: list[list[float]]) -> dict[str, Any] | None:
+    """A shaped object's geometry (``None`` for ``object.shape = "axes"``): the planned
+    contacts (``point``, ``normal``: three ``[x, y]``, world, m; ``depth``: the travel along
+    each approach line, m) and, at each row of ``q`` (six positions), the fingertips
+    (``tip``), their signed distances to the outline (``distance``, < 0 inside) and the
+    outward normals there (``tip_normal``).
 
     Raises:
         ConfigError: as :func:`validate`.

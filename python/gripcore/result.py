@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping
 import numpy as np
 
 from . import _result_views as _views
+from . import grasp as _grasp
 from . import plot as _plot
 from ._atomic import atomic_file
 from ._axes import AXES, N_AXES, axis_index
@@ -158,6 +159,8 @@ class Result:
         self.metrics: dict[str, float | np.ndarray] = metrics
         self.divergence: dict[str, Any] | None = divergence
         self.warnings: tuple[str, ...] = warns
+        # A shaped object's pose and grasp metrics (the paper's walls have neither).
+        self.object_pose: np.ndarray | None = _grasp.attach(self)
 
     # ------------------------------------------------------------------ derived
 
@@ -321,7 +324,10 @@ class Result:
 
     def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
         """Plot ``kind``, one of :data:`gripcore.plot.KINDS`: ``"paths"``, ``"errors"``,
-        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``. Returns the Figure."""
+        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``, or ``"grasp"`` (a
+        shaped object: :func:`gripcore.plot_grasp.plot_grasp`). Returns the Figure."""
+        if kind == "grasp":
+            return _grasp.plot(self, ax=ax, **kwargs)
         if kind not in _plot.KINDS:
             raise ValueError(f"kind must be one of {', '.join(_plot.KINDS)}, got {kind!r}")
         return _plot.KINDS[kind](self, ax=ax, **kwargs)
