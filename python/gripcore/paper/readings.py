@@ -21,7 +21,8 @@ CONTROLLERS = ("critic", "pd", "exact")
 LONG_HORIZON = 40.0
 """s: Case 2's horizon at the readings whose forces settle late (the default critic at
 about 28 s, PD at about 31 s)."""
-STIFF_FRICTION = {"friction.sigma0": 1e4, "friction.fs": 0.17, "friction.fc": 0.02}
+_PRINTED = Config().friction
+STIFF_FRICTION = {"friction.sigma0": 1e4, "friction.fs": _PRINTED.fc, "friction.fc": _PRINTED.fs}
 """The friction reading: bristles as stiff as in the LuGre literature (1e4-1e5 N/m) and the
 printed fs, fc swapped, so stiction (0.17 N) exceeds Coulomb friction (0.02 N)."""
 INTEGRAL_ACTION_CRITIC = {"controller.squash": "centered", "controller.rho_leak": 5.0, "controller.bias": 1.0,
