@@ -27,7 +27,7 @@ Usage::
 
     python benches/compiled.py                    # critic and pd, sizes 16 64 256 1024, ~6 min
     python benches/compiled.py --quick            # sizes 16 256, fewer rounds, ~1.5 min
-    python benches/compiled.py --readme README.md # also write the table between the markers
+    python benches/compiled.py --doc docs/speed.md # also write the table between the markers
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ sys.path.insert(0, str(HERE))
 
 import gripcore  # noqa: E402
 from numpy_model import N, Model, run_rk4_batch  # noqa: E402
-from readme_section import commit, write_between  # noqa: E402
+from readme_section import write_between  # noqa: E402
 
 DT, LOG_EVERY = 1e-3, 10
 ONE_T_END, BATCH_T_END = 12.0, 2.0
@@ -259,10 +259,10 @@ def machine(threads: int) -> str:
             pass
     load = "load average %.1f %.1f %.1f" % os.getloadavg()
     return (f"{cpu}, {os.cpu_count()} cores ({load} at the end); " + ", ".join(vers)
-            + f"; threads {threads}; commit {commit()}")
+            + f"; threads {threads}")
 
 
-def write_readme(path: Path, section: str) -> None:
+def write_doc(path: Path, section: str) -> None:
     write_between(path, START, END, section)
     log(f"wrote the table into {path}")
 
@@ -276,7 +276,7 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
     ap.add_argument("--rounds", type=int, default=15, help="rounds of the one-run rows")
     ap.add_argument("--batch-rounds", type=int, default=5, help="rounds of each batch size")
     ap.add_argument("--quick", action="store_true", help="sizes 16,256; 7 and 3 rounds")
-    ap.add_argument("--readme", default=None, metavar="PATH",
+    ap.add_argument("--doc", "--readme", dest="doc", default=None, metavar="PATH",
                     help="write the table between the compiled markers of this file")
     args = ap.parse_args(argv)
     if args.quick:
@@ -305,8 +305,8 @@ def main(argv: Optional[Sequence[str]] = None) -> None:
     print(head)
     print()
     print(tab)
-    if args.readme:
-        write_readme(Path(args.readme), head + "\n\n" + tab)
+    if args.doc:
+        write_doc(Path(args.doc), head + "\n\n" + tab)
 
 
 if __name__ == "__main__":

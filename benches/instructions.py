@@ -26,7 +26,7 @@ Usage::
     python benches/instructions.py --check      # exit 1 naming every case over its budget
     python benches/instructions.py --cases continuous_pd --jobs 1
     python benches/instructions.py --set-budgets 5   # rewrite the budgets: counts + 5 %
-    python benches/instructions.py --readme README.md  # the table into the README's markers
+    python benches/instructions.py --doc docs/speed.md  # the table into the page's markers
 
 Budgets: ``benches/instruction_budgets.toml``. gripcore must be an optimised build (a wheel or
 ``pip install .``); a debug build counts many times more.
@@ -47,7 +47,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from readme_section import commit, write_between
+from readme_section import write_between
 
 try:
     import tomllib
@@ -138,12 +138,12 @@ def write_budgets(path: Path, counts: Dict[str, float], margin: float) -> None:
     path.write_text(text)
 
 
-def write_readme(path: Path, section: str) -> None:
+def write_doc(path: Path, section: str) -> None:
     write_between(path, START, END, section)
 
 
-def readme_table(names: Sequence[str], results, budgets) -> str:
-    rows = ["| case | per | instructions [issue 15's target] | budget |", "|---|---|---:|---:|"]
+def doc_table(names: Sequence[str], results, budgets) -> str:
+    rows = ["| case | per | instructions [target] | budget |", "|---|---|---:|---:|"]
     for name in names:
         per = results[name][0]
         target = f" [<= {TARGETS[name]:,}]" if name in TARGETS else ""
@@ -160,7 +160,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     ap.add_argument("--cases", default=",".join(CASES), help="comma-separated: " + ", ".join(CASES))
     ap.add_argument("--jobs", type=int, default=2, help="children under valgrind at once")
     ap.add_argument("--budgets", default=str(BUDGETS), help="the budgets file (TOML)")
-    ap.add_argument("--readme", default=None, metavar="PATH",
+    ap.add_argument("--doc", "--readme", dest="doc", default=None, metavar="PATH",
                     help="write the table between the instructions markers of this file")
     ap.add_argument("--set-budgets", type=float, default=None, metavar="PERCENT",
                     help="write budget = count + PERCENT %% (rounded up to 100) into the file")
@@ -196,12 +196,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"| {name} | {CASES[name][0]} | {per:,.0f} | "
               f"{'-' if budget is None else f'{budget:,}'} | "
               f"{'no budget' if budget is None else 'yes' if ok else '**NO**'} |")
-    if args.readme:
+    if args.doc:
         vg = subprocess.run(["valgrind", "--version"], capture_output=True, text=True).stdout.strip()
-        head = (f"Counted {time.strftime('%Y-%m-%d', time.gmtime())} at commit {commit()} with "
-                f"{vg} (`python benches/instructions.py --readme README.md`; Python "
+        head = (f"Counted {time.strftime('%Y-%m-%d', time.gmtime())} with gripcore "
+                f"{gripcore.__version__} and {vg} (`python benches/instructions.py --doc "
+                f"docs/speed.md`; Python "
                 f"{sys.version.split()[0]}; counts do not depend on the machine's load):")
-        write_readme(Path(args.readme), head + "\n\n" + readme_table(names, results, budgets))
+        write_doc(Path(args.doc), head + "\n\n" + doc_table(names, results, budgets))
     if args.set_budgets is not None:
         write_budgets(Path(args.budgets), {n: results[n][0] for n in names}, args.set_budgets)
         print(f"\nwrote budgets (counts + {args.set_budgets:g} %) into {args.budgets}")

@@ -1,23 +1,10 @@
-"""What the benches that write the README share: the commit they measured, and a section
-written between two markers of a file (``compiled.py --readme``, ``instructions.py
---readme``)."""
+"""What the benches that write a docs page share: a section written between two markers
+of a file (``compiled.py --doc docs/speed.md``, ``instructions.py --doc docs/speed.md``)."""
 
 from __future__ import annotations
 
 import re
-import subprocess
 from pathlib import Path
-
-HERE = Path(__file__).resolve().parent
-
-
-def commit() -> str:
-    """The short hash of the checkout the benches run from, or ``?``."""
-    try:
-        return subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"],
-                              capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "?"
 
 
 def write_between(path: Path, start: str, end: str, section: str) -> None:

@@ -324,13 +324,19 @@ def test_plot_kinds_return_figures(res_small, kind, tmp_path):
         assert img[..., :3].std() > 0.05, "the image is blank"
     finally:
         plt.close(fig)
-    fig = getattr(res_small, f"plot_{kind}")()
+    # the old spellings still draw the same kind, with a DeprecationWarning
+    with pytest.warns(DeprecationWarning, match=rf"plot\({kind!r}\)"):
+        fig = getattr(res_small, f"plot_{kind}")()
+    assert isinstance(fig, Figure) and len(fig.axes) == len(res_small.plot(kind).axes)
+    plt.close("all")
+    with pytest.warns(DeprecationWarning, match="gripcore.plot.plot_"):
+        fig = getattr(gripcore.plot, f"plot_{kind}")(res_small)
     assert isinstance(fig, Figure)
     plt.close(fig)
 
 
 def test_plot_extras(res_small, tmp_path):
-    fig = res_small.plot_paths(frame="world")
+    fig = res_small.plot("paths", frame="world")
     assert isinstance(fig, Figure)
     fig.savefig(tmp_path / "world.png")
     assert (tmp_path / "world.png").stat().st_size > 0
@@ -340,11 +346,11 @@ def test_plot_extras(res_small, tmp_path):
         assert isinstance(fig, Figure)
         plt.close(fig)
     # Drawing into given axes returns their figure; the lines are the logged data.
-    fig, ax = plt.subplots()
-    assert res_small.plot("errors", ax=ax) is fig
-    np.testing.assert_array_equal(ax.lines[0].get_xdata(), res_small.t)
+    fig, axs = plt.subplots(1, 3)
+    assert res_small.plot("errors", ax=axs) is fig
+    np.testing.assert_array_equal(axs[0].lines[0].get_xdata(), res_small.t)
     # errors are drawn in mm
-    np.testing.assert_allclose(ax.lines[0].get_ydata(), (res_small.q[:, 0] - res_small.q_des[:, 0]) * 1e3)
+    np.testing.assert_allclose(axs[0].lines[0].get_ydata(), (res_small.q[:, 0] - res_small.q_des[:, 0]) * 1e3)
     fig2, axs = plt.subplots(1, 2)
     with pytest.raises(ValueError, match="3"):
         res_small.plot("forces", ax=axs)

@@ -38,7 +38,9 @@ def _expected(v):
     if isinstance(v, (bool, np.bool_)):
         return bool(v)
     v = float(v)
-    return v if math.isfinite(v) else None
+    if math.isnan(v):
+        return None
+    return v if math.isfinite(v) else ("inf" if v > 0 else "-inf")
 
 
 # ---------------------------------------------------------------- run

@@ -291,31 +291,34 @@ def test_torque_parts_each_on_their_own_scale(res):
     fig = res.plot("torques")
     try:
         axs = fig.axes
-        assert len(axs) == 5
-        assert [a.get_ylabel() for a in axs] == [
+        assert len(axs) == 15  # a row per term, a column per finger
+        assert [axs[3 * r].get_ylabel() for r in range(5)] == [
             "torque tau [N]", "pd term tau_pd [N]", "nn term tau_nn [N]",
             "robust term tau_robust [N]", "force term tau_force [N]",
         ]
         parts = [res.tau] + [res.tau_parts[p] for p in ("pd", "nn", "robust", "force")]
-        for a, values in zip(axs, parts):
-            assert len(a.lines) == 6
-            for i, line in enumerate(a.lines):
-                np.testing.assert_array_equal(line.get_ydata(), values[:, i])
-            # each panel is scaled to its own term: its range covers its data, not more
-            lo, hi = a.get_ylim()
+        for r, values in enumerate(parts):
+            row = axs[3 * r:3 * r + 3]
+            for i, a in enumerate(row):  # finger i: its x axis solid, its y axis dashed
+                data = [ln for ln in a.lines if len(ln.get_xdata()) == len(res)]
+                assert [ln.get_linestyle() for ln in data] == ["-", "--"]
+                np.testing.assert_array_equal(data[0].get_ydata(), values[:, 2 * i])
+                np.testing.assert_array_equal(data[1].get_ydata(), values[:, 2 * i + 1])
+            # each row is scaled to its own term: its range covers its data, not more
+            lo, hi = row[0].get_ylim()
             span = np.nanmax(values) - np.nanmin(values)
             assert lo <= np.nanmin(values) and hi >= np.nanmax(values)
             assert hi - lo <= max(1.5 * span, 1e-6) or span == 0
-        labels = [t.get_text() for t in axs[1].get_legend().get_texts()]
-        assert labels == [f"tau_pd {a}" for a in gripcore.AXES]
-        assert "robust" in axs[3].get_title() and "force" in axs[4].get_title()
+        labels = [t.get_text() for t in axs[3].get_legend().get_texts()]
+        assert labels == ["tau_pd x1", "tau_pd y1"]
+        assert "robust" in axs[9].get_title() and "force" in axs[12].get_title()
     finally:
         plt.close(fig)
-    fig, axs = plt.subplots(5, 1)
+    fig, axs = plt.subplots(5, 3)
     assert res.plot("torques", ax=axs) is fig
     plt.close(fig)
-    fig, axs = plt.subplots(6, 1)
-    with pytest.raises(ValueError, match="5"):
+    fig, axs = plt.subplots(5, 1)
+    with pytest.raises(ValueError, match="15"):
         res.plot("torques", ax=axs)
     plt.close(fig)
 
@@ -324,13 +327,12 @@ def test_errors_and_paths_in_mm_with_named_quantities(res):
     plt = _plt()
     fig = res.plot("errors")
     try:
-        (a,) = fig.axes
+        a = fig.axes[0]
+        assert len(fig.axes) == 3
         assert a.get_ylabel() == "tracking error q - q_des [mm]"
         assert a.get_xlabel() == "time t [s]"
         np.testing.assert_allclose(a.lines[0].get_ydata(), (res.q[:, 0] - res.q_des[:, 0]) * 1e3)
-        assert [t.get_text() for t in a.get_legend().get_texts()] == [
-            f"error {ax}" for ax in gripcore.AXES
-        ]
+        assert [t.get_text() for t in a.get_legend().get_texts()] == ["error x1", "error y1"]
     finally:
         plt.close(fig)
     fig = res.plot("paths")

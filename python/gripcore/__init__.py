@@ -36,7 +36,7 @@ from .errors import ConfigError, GripcoreWarning, ResultFileError, SimulationDiv
 from .paper import presets
 from .result import Result, load
 from .simulate import simulate, simulate_many
-from .study import SweepResult, sweep
+from .study import SweepResult, load_sweep, sweep
 
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
 sys.modules[f"{__name__}.presets"] = presets
@@ -64,6 +64,7 @@ __all__ = [
     "SweepResult",
     "__version__",
     "load",
+    "load_sweep",
     "plot",
     "presets",
     "simulate",

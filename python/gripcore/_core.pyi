@@ -86,6 +86,18 @@ def schema() -> list[SchemaEntry]:
     ``derived`` (``reference.end`` from ``contact.points``, ``observer.*`` from
     ``friction.*``)."""
 
+class MetricEntry(TypedDict):
+    name: str
+    unit: str
+    per_axis: bool
+    nn_only: bool
+    description: str
+
+def metrics_schema() -> list[MetricEntry]:
+    """Every metric a run reports, in its order: name, unit (``""`` for a flag), whether
+    it is per axis, whether it means something only for a law with an NN
+    (``rms_nn_error``), and a one-line description."""
+
 def default_config() -> dict[str, dict[str, Any]]:
     """The defaults as a nested dict, every section and field: a per-axis default is a
     float when it is the same on all six axes, else a list of six."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import io
 import sys
 from typing import TYPE_CHECKING, Any, Iterator
 
@@ -54,7 +55,7 @@ def plain_figures() -> Iterator[None]:
 def _figure(size: tuple[float, float]) -> Figure:
     """A new figure: made by pyplot when pyplot is imported (so ``plt.show()`` shows it)
     and not inside :func:`plain_figures`, else a plain :class:`~matplotlib.figure.Figure`
-    (no backend, no display needed)."""
+    (no backend, no display needed), which Jupyter shows as a PNG (:func:`_show_in_ipython`)."""
     _matplotlib()
     if "matplotlib.pyplot" in sys.modules and not _PLAIN.get():
         import matplotlib.pyplot as plt
@@ -62,7 +63,51 @@ def _figure(size: tuple[float, float]) -> Figure:
         return plt.figure(figsize=size, layout="constrained")
     from matplotlib.figure import Figure
 
+    _show_in_ipython(Figure)
     return Figure(figsize=size, layout="constrained")
+
+
+def _figure_png(fig: Figure) -> bytes:
+    """The figure as PNG bytes, as Jupyter's inline backend renders it (tight, 100 dpi)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def _show_in_ipython(figure_type: type) -> None:
+    """In an IPython kernel, let a plain Figure display as a picture: register a PNG
+    formatter for the Figure type unless one is there (pyplot's inline backend registers
+    its own when pyplot is imported). Outside IPython, nothing; no backend is chosen."""
+    ipython = sys.modules.get("IPython")
+    get = getattr(ipython, "get_ipython", None)
+    shell = get() if get is not None else None
+    formatters = getattr(getattr(shell, "display_formatter", None), "formatters", None)
+    if not formatters or "image/png" not in formatters:
+        return
+    png = formatters["image/png"]
+    if figure_type not in png.type_printers:
+        png.for_type(figure_type, _figure_png)
+
+
+def identical_axes_note(values: np.ndarray) -> str:
+    """The note under a time plot: which axes' logged curves coincide (to 1e-12 of the
+    largest value), e.g. ``"identical curves (symmetric geometry): x1 = y1, ..."``."""
+    finite = np.abs(values[np.isfinite(values)])
+    scale = max(float(finite.max()) if finite.size else 0.0, 1e-300)
+    seen: set[int] = set()
+    groups = []
+    for i in range(len(AXES)):
+        if i in seen:
+            continue
+        same = [j for j in range(i + 1, len(AXES))
+                if np.nanmax(np.abs(values[:, i] - values[:, j]), initial=0.0) <= 1e-12 * scale]
+        if same:
+            groups.append(" = ".join(AXES[k] for k in (i, *same)))
+            seen.update(same)
+    if not groups:
+        return "x axes solid, y axes dashed; every axis differs"
+    return ("x axes solid, y axes dashed; identical curves (symmetric geometry): "
+            + ", ".join(groups) + "; each is drawn in its own finger's panel")
 
 
 def file_figure(**kwargs: Any) -> Figure:

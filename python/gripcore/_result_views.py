@@ -43,6 +43,7 @@ def to_xarray(res: Result) -> xarray.Dataset:
     attrs = {
         "controller": str(res.config.controller.kind),
         "mode": str(res.config.sim.mode),
+        **{k: str(v) for k, v in res.provenance.items()},
         "config": res.config.to_toml(),
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
@@ -95,10 +96,8 @@ def _png(res: Result) -> str | None:
         from matplotlib.figure import Figure
     except ImportError:
         return None
-    from .plot import plot_errors
-
-    fig = Figure(figsize=(6, 2.6), layout="constrained")
-    plot_errors(res, ax=fig.add_subplot())
+    fig = Figure(figsize=(9, 2.6), layout="constrained")
+    res.plot("errors", ax=fig.subplots(1, 3, sharey=True))
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=72)
     return base64.b64encode(buf.getvalue()).decode("ascii")

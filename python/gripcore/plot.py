@@ -11,13 +11,21 @@ inline). Nothing here calls ``plt.show()``: every function returns its Figure.
 Units: positions and tracking errors are drawn in mm, forces and control terms in N; each
 y-label names the quantity and its unit (``torque tau [N]``), each legend the quantity.
 
-``ax``: every function draws into new axes by default, or into the axes you pass: one
-Axes for single-panel plots, a sequence of the documented number of Axes otherwise.
+The one way in is :meth:`Result.plot(kind) <gripcore.result.Result.plot>`, with a kind
+of :data:`KINDS`; :func:`compare` overlays several results. The time plots (``"errors"``,
+``"forces"``, ``"force_errors"``, ``"torques"``) have a panel per finger, its x axis solid
+and its y axis dashed, and a note naming the axes whose curves coincide, so all six axes
+stay visible when the geometry is symmetric. ``gripcore.plot.plot_<kind>(res)`` and
+``res.plot_<kind>()`` are deprecated spellings of ``res.plot(kind)``.
+
+``ax``: every kind draws into new axes by default, or into the axes you pass: one Axes for
+single-panel plots, a sequence of the documented number of Axes otherwise.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
@@ -33,6 +41,11 @@ from ._plot_base import (
     _panels,
     _shade_object,
 )
+from ._plot_time import TORQUE_PANELS
+from ._plot_time import plot_errors as _plot_errors
+from ._plot_time import plot_force_errors as _plot_force_errors
+from ._plot_time import plot_forces as _plot_forces
+from ._plot_time import plot_torques as _plot_torques
 from .config.geometry import DEFAULT_CONTACT_POINTS, FINGER_ANGLES_DEG, OBJECT_RADIUS, START_RADIUS
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -41,32 +54,12 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .result import Result
 
-__all__ = [
-    "KINDS",
-    "compare",
-    "plot_errors",
-    "plot_force_errors",
-    "plot_forces",
-    "plot_learning",
-    "plot_paths",
-    "plot_torques",
-    "TORQUE_PANELS",
-]
-
-_PART_LABELS = {
-    "pd": "PD term tau_pd = -Kv r",
-    "nn": "NN term tau_nn = -f_hat",
-    "robust": "robust term tau_robust = v",
-    "force": "force-loop term tau_force",
-}
-"""Each term of ``tau`` (:attr:`Result.tau_parts <gripcore.result.Result.tau_parts>`) by
-name: the title of its panel in :func:`plot_torques`."""
-
+__all__ = ["KINDS", "TORQUE_PANELS", "compare"]
 
 # ---------------------------------------------------------------------------- paths
 
 
-def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
+def _plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
     """Actual path ``q`` and desired path ``q_des`` of each finger (paper Figs. 3, 5).
 
     ``frame="finger"`` (default): three panels, one per finger, in that finger's own
@@ -80,7 +73,7 @@ def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
         return _plot_paths_world(res, ax)
     if frame != "finger":
         raise ValueError(f"frame must be 'finger' or 'world', got {frame!r}")
-    fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "plot_paths")
+    fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4.5), "plot('paths')")
     points = _expanded(res, "contact", "points") * MM
     start = _expanded(res, "reference", "start") * MM
     q, q_des = res.q * MM, res.q_des * MM
@@ -107,7 +100,7 @@ def plot_paths(res: Result, ax: Any = None, frame: str = "finger") -> Figure:
 
 
 def _plot_paths_world(res: Result, ax: Any) -> Figure:
-    fig, (a,) = _panels(ax, 1, 1, 1, (6, 6), "plot_paths(frame='world')")
+    fig, (a,) = _panels(ax, 1, 1, 1, (6, 6), "plot('paths', frame='world')")
     points = _expanded(res, "contact", "points")
     if np.allclose(points, DEFAULT_CONTACT_POINTS):
         th = np.linspace(0.0, 2.0 * math.pi, 256)
@@ -142,61 +135,7 @@ def _plot_paths_world(res: Result, ax: Any) -> Figure:
     return fig
 
 
-# ---------------------------------------------------------------------------- time plots
-
-
-def _per_axis_against_time(
-    res: Result, ax: Any, values: np.ndarray, ylabel: str, title: str, what: str, quantity: str
-) -> Figure:
-    """One panel: a per-axis quantity of every axis against time, with its zero line;
-    the legend names the quantity and each line its axis."""
-    fig, (a,) = _panels(ax, 1, 1, 1, (9, 4.5), what)
-    for i, name in enumerate(AXES):
-        a.plot(res.t, values[:, i], label=f"{quantity} {name}")
-    a.axhline(0.0, color="k", lw=0.6)
-    a.set_xlabel("time t [s]")
-    a.set_ylabel(ylabel)
-    a.set_title(f"{title} ({res.config.controller.kind})")
-    a.grid(True, alpha=0.3)
-    a.legend(ncol=3, fontsize="small")
-    return fig
-
-
-def plot_errors(res: Result, ax: Any = None) -> Figure:
-    """Tracking error ``q - q_des`` of every axis against time, in mm (paper Figs. 4, 6)."""
-    return _per_axis_against_time(
-        res, ax, (res.q - res.q_des) * MM, "tracking error q - q_des [mm]", "Tracking errors",
-        "plot_errors", "error",
-    )
-
-
-def plot_forces(res: Result, ax: Any = None) -> Figure:
-    """Contact force ``lambda`` against ``lambda_d``, one panel per finger with its x and
-    y axes (paper Figs. 7, 8)."""
-    fig, axs = _panels(ax, N_FINGERS, 1, N_FINGERS, (13, 4), "plot_forces")
-    for i, a in enumerate(axs):
-        for j, color in ((0, "C0"), (1, "C1")):
-            k = 2 * i + j
-            a.plot(res.t, res.force[:, k], color=color, label=f"force lambda {AXES[k]}")
-            a.plot(
-                res.t, res.force_des[:, k], "--", color=color, lw=1.0,
-                label=f"desired lambda_d {AXES[k]}",
-            )
-        a.set_xlabel("time t [s]")
-        a.set_ylabel("contact force lambda [N]")
-        a.set_title(_finger_label(i))
-        a.grid(True, alpha=0.3)
-        a.legend(fontsize="small")
-    fig.suptitle(f"Contact forces ({res.config.controller.kind})")
-    return fig
-
-
-def plot_force_errors(res: Result, ax: Any = None) -> Figure:
-    """Force error ``lambda_d - lambda`` of every axis against time (paper Fig. 9)."""
-    return _per_axis_against_time(
-        res, ax, res.force_des - res.force, "force error lambda_d - lambda [N]", "Force errors",
-        "plot_force_errors", "force error",
-    )
+# ---------------------------------------------------------------------------- learning
 
 
 def _finish_axis_panels(fig: Figure, axs: Sequence[Axes], title: str, ylabel: str) -> Figure:
@@ -212,32 +151,7 @@ def _finish_axis_panels(fig: Figure, axs: Sequence[Axes], title: str, ylabel: st
     return fig
 
 
-TORQUE_PANELS: tuple[str, ...] = ("tau", "pd", "nn", "robust", "force")
-"""The panels of :func:`plot_torques`, in order: the input ``tau``, then each of its terms."""
-
-
-def plot_torques(res: Result, ax: Any = None) -> Figure:
-    """The control input ``tau`` and each of its terms (``tau_parts``: PD, NN, robust,
-    force loop), every one in its own panel on its own scale (the force loop's tens of N
-    would flatten the others), all six axes in each: five panels, in the order of
-    :data:`TORQUE_PANELS`. ``ax``: a sequence of 5 Axes."""
-    fig, axs = _panels(ax, len(TORQUE_PANELS), len(TORQUE_PANELS), 1, (10, 11), "plot_torques")
-    for a, part in zip(axs, TORQUE_PANELS):
-        values = res.tau if part == "tau" else res.tau_parts[part]
-        symbol = "tau" if part == "tau" else f"tau_{part}"
-        for i, name in enumerate(AXES):
-            a.plot(res.t, values[:, i], lw=1.0, label=f"{symbol} {name}")
-        a.set_title("control input tau" if part == "tau" else _PART_LABELS[part])
-        quantity = "torque" if part == "tau" else f"{part} term"
-        a.set_ylabel(f"{quantity} {symbol} [N]")
-        a.grid(True, alpha=0.3)
-        a.legend(ncol=6, fontsize="x-small", loc="upper right")
-    axs[-1].set_xlabel("time t [s]")
-    fig.suptitle(f"Control input and its terms ({res.config.controller.kind})")
-    return fig
-
-
-def plot_learning(res: Result, ax: Any = None) -> Figure:
+def _plot_learning(res: Result, ax: Any = None) -> Figure:
     """The NN's learning: ``weights_norm`` against time (top) and ``f_hat`` against the
     true ``f(h)`` per axis (six panels). ``ax``: a sequence of 7 Axes, the norm's first."""
     if ax is None:
@@ -246,7 +160,7 @@ def plot_learning(res: Result, ax: Any = None) -> Figure:
         a_w = fig.add_subplot(gs[0, :])
         axs = [fig.add_subplot(gs[1 + j, i]) for i in range(N_FINGERS) for j in range(2)]
     else:
-        fig, all_axes = _panels(ax, 1 + len(AXES), 1, 1, (0, 0), "plot_learning")
+        fig, all_axes = _panels(ax, 1 + len(AXES), 1, 1, (0, 0), "plot('learning')")
         a_w, axs = all_axes[0], all_axes[1:]
     a_w.plot(res.t, res.weights_norm, color="C4")
     a_w.set_xlabel("time t [s]")
@@ -347,12 +261,32 @@ _COMPARE_TITLES = {
 
 
 KINDS: dict[str, Callable[..., Figure]] = {
-    "paths": plot_paths,
-    "errors": plot_errors,
-    "forces": plot_forces,
-    "force_errors": plot_force_errors,
-    "torques": plot_torques,
-    "learning": plot_learning,
+    "paths": _plot_paths,
+    "errors": _plot_errors,
+    "forces": _plot_forces,
+    "force_errors": _plot_force_errors,
+    "torques": _plot_torques,
+    "learning": _plot_learning,
 }
 """The plot kinds, name -> function ``(result, ax=None, **kwargs) -> Figure``: the names
-:meth:`Result.plot <gripcore.result.Result.plot>` and ``gripcore run --plot-kind`` take."""
+:meth:`Result.plot <gripcore.result.Result.plot>` (the one way in) and ``gripcore run
+--plot-kind`` take. Each function's docstring says what it draws and how many Axes
+``ax`` takes."""
+
+
+def _deprecated(kind: str) -> Callable[..., Figure]:
+    def plot_kind(res: Result, ax: Any = None, **kwargs: Any) -> Figure:
+        warnings.warn(f"gripcore.plot.plot_{kind}(res) is deprecated: use res.plot({kind!r})",
+                      DeprecationWarning, stacklevel=2)
+        return res.plot(kind, ax=ax, **kwargs)
+
+    plot_kind.__name__ = plot_kind.__qualname__ = f"plot_{kind}"
+    plot_kind.__doc__ = f"Deprecated: use ``res.plot({kind!r})``."
+    return plot_kind
+
+
+def __getattr__(name: str) -> Any:
+    """``gripcore.plot.plot_<kind>``: deprecated spellings of ``Result.plot(kind)``."""
+    if name.startswith("plot_") and name[5:] in KINDS:
+        return _deprecated(name[5:])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping
 
@@ -19,6 +20,7 @@ from . import plot as _plot
 from ._atomic import atomic_file
 from ._axes import AXES, N_AXES, axis_index
 from .config import Config
+from .provenance import provenance as _provenance
 from .result_file import FORMAT_VERSION as _FORMAT_VERSION
 from .result_file import read_result_file, result_path
 
@@ -123,6 +125,9 @@ class Result:
                    "quantity": str(div["quantity"]), "message": str(div.get("message", ""))}
         warns = tuple(str(w) for w in data.get("warnings") or ())
         self._assign(config, t, arrays, weights_norm, metrics, div, warns)
+        prov = data.get("provenance")
+        if prov is not None:
+            self._provenance = {str(k): v for k, v in dict(prov).items()}
 
     @classmethod
     def _from_core(cls, out: Mapping[str, Any], config: Config) -> Result:
@@ -170,6 +175,15 @@ class Result:
     def force_error(self) -> np.ndarray:
         """Force error ``lambda_e = lambda_d - lambda``, N, ``(n, 6)``."""
         return self.force_des - self.force
+
+    @property
+    def provenance(self) -> dict[str, Any]:
+        """Where the result came from: ``gripcore_version``, ``config_sha256`` (SHA-256 of
+        the config's canonical TOML, :func:`gripcore.provenance.fingerprint`) and
+        ``created`` (ISO 8601, UTC). For a loaded result, what its file recorded; for a
+        fresh one, this gripcore, its config and now (what :meth:`save` writes)."""
+        stored = getattr(self, "_provenance", None)
+        return dict(stored) if stored is not None else _provenance(self.config)
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -284,7 +298,8 @@ class Result:
         :data:`gripcore.AXES`). One variable per key of :data:`QUANTITIES` over
         ``(time, axis)``, ``weights_norm`` over ``time``; each variable's ``units``
         attribute is its unit. The dataset's attributes: ``controller`` (the kind),
-        ``mode`` (``sim.mode``) and ``config``, the whole config as TOML
+        ``mode`` (``sim.mode``), ``gripcore_version``, ``config_sha256`` and ``created``
+        (:attr:`provenance`) and ``config``, the whole config as TOML
         (``Config.from_toml_str(ds.attrs["config"])`` gives it back), so
         ``ds.to_netcdf(path)`` keeps everything needed to rerun it.
         ``ds["q"].sel(axis="x1")`` is ``res.q[:, 0]``.
@@ -292,7 +307,8 @@ class Result:
         return _views.to_xarray(self)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON).
+        """Write the result to an ``.npz`` file (arrays, config as TOML, metrics as JSON,
+        and its :attr:`provenance`: version, config fingerprint, time written).
 
         ``path`` without a suffix gets ``.npz`` (``save("run")`` writes ``run.npz``, which
         ``load("run")`` finds); any other suffix is a ``ValueError``. The write is atomic:
@@ -314,43 +330,62 @@ class Result:
                 metrics=np.array(json.dumps(metrics)),
                 divergence=np.array(json.dumps(self.divergence)),
                 warnings=np.array(json.dumps(list(self.warnings))),
+                provenance=np.array(json.dumps(_provenance(self.config))),
             )
         return path
 
     # ------------------------------------------------------------------ plots
 
     def plot(self, kind: str = "paths", ax: Any = None, **kwargs: Any) -> Figure:
-        """Plot ``kind``, one of :data:`gripcore.plot.KINDS`: ``"paths"``, ``"errors"``,
-        ``"forces"``, ``"force_errors"``, ``"torques"`` or ``"learning"``. Returns the Figure."""
+        """Plot the run (needs matplotlib: ``pip install 'gripcore[plot]'``).
+
+        Args:
+            kind: one of :data:`gripcore.plot.KINDS`:
+
+                - ``"paths"``: ``q`` and ``q_des`` in each finger's frame (Figs. 3, 5), the
+                  object region shaded; ``frame="world"`` places the fingers around the
+                  object. ``ax``: 3 Axes (1 for ``"world"``).
+                - ``"errors"``: ``q - q_des`` in mm (Figs. 4, 6). ``ax``: 3 Axes.
+                - ``"forces"``: ``lambda`` with ``lambda_d`` dotted (Figs. 7, 8). ``ax``: 3 Axes.
+                - ``"force_errors"``: ``lambda_d - lambda`` (Fig. 9). ``ax``: 3 Axes.
+                - ``"torques"``: ``tau`` and its terms PD, NN, robust, force loop, a row
+                  each on its own scale. ``ax``: 15 Axes, row by row.
+                - ``"learning"``: ``weights_norm`` and ``f_hat`` against ``f(h)``. ``ax``: 7 Axes.
+
+                The time plots have a panel per finger, x solid and y dashed, so all six
+                axes stay visible, and a note naming the axes whose curves coincide.
+            ax: draw into these Axes instead of a new figure.
+            **kwargs: passed to the kind (``frame=`` for ``"paths"``).
+
+        Returns:
+            The Figure. In Jupyter it shows as a picture, with or without pyplot imported.
+        """
         if kind not in _plot.KINDS:
             raise ValueError(f"kind must be one of {', '.join(_plot.KINDS)}, got {kind!r}")
         return _plot.KINDS[kind](self, ax=ax, **kwargs)
 
-    def plot_paths(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """Paths in each finger's frame; see :func:`gripcore.plot.plot_paths`."""
-        return self.plot("paths", ax=ax, **kwargs)
+    def animate(self, path: str | os.PathLike[str], **kwargs: Any) -> Path:
+        """Write a top view of the grasp to ``path`` (``.gif`` through Pillow, ``.mp4``
+        through ffmpeg): the fingers closing on the object, each with its contact force as
+        an arrow. See :func:`gripcore.animate.animate` for the options. Returns the path."""
+        from .animate import animate
 
-    def plot_errors(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """Tracking errors; see :func:`gripcore.plot.plot_errors`."""
-        return self.plot("errors", ax=ax, **kwargs)
-
-    def plot_forces(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """Contact forces; see :func:`gripcore.plot.plot_forces`."""
-        return self.plot("forces", ax=ax, **kwargs)
-
-    def plot_force_errors(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """Force errors; see :func:`gripcore.plot.plot_force_errors`."""
-        return self.plot("force_errors", ax=ax, **kwargs)
-
-    def plot_torques(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """Control terms; see :func:`gripcore.plot.plot_torques`."""
-        return self.plot("torques", ax=ax, **kwargs)
-
-    def plot_learning(self, ax: Any = None, **kwargs: Any) -> Figure:
-        """NN weights and estimate; see :func:`gripcore.plot.plot_learning`."""
-        return self.plot("learning", ax=ax, **kwargs)
+        return animate(self, path, **kwargs)
 
     # ------------------------------------------------------------------ repr
+
+    def __getattr__(self, name: str) -> Any:
+        """``res.plot_<kind>()``: deprecated spellings of ``res.plot(kind)``."""
+        if name.startswith("plot_") and name[5:] in _plot.KINDS:
+            kind = name[5:]
+
+            def plot_kind(ax: Any = None, **kwargs: Any) -> Figure:
+                warnings.warn(f"Result.plot_{kind}() is deprecated: use Result.plot({kind!r})",
+                              DeprecationWarning, stacklevel=2)
+                return self.plot(kind, ax=ax, **kwargs)
+
+            return plot_kind
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def _summary(self) -> list[str]:
         n = len(self)

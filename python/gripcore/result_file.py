@@ -111,6 +111,7 @@ def _read(npz: Any) -> tuple[dict[str, Any], Config]:
     if not all(isinstance(w, str) for w in warns):
         raise ValueError("member 'warnings' is not a list of strings")
     data["warnings"] = warns
+    data["provenance"] = _json(npz, "provenance", dict, None)
     try:
         config = Config.from_toml_str(_text(npz, "config"))
     except ConfigError as e:

@@ -45,10 +45,26 @@ def _finish(out: Mapping[str, Any], cfg: Config, stacklevel: int) -> Result:
     return res
 
 
+ONCE_PER_PROCESS: tuple[str, ...] = ("friction.fs < friction.fc",)
+"""Warnings about the paper's own values (erratum E4: no stiction peak), which every run
+of a paper preset gives: raised from one place, the presets' module, so that Python's
+default filter shows each once per process instead of at every call. A filter of
+``"always"`` (``pytest.warns``, ``catch_warnings`` with ``simplefilter("always")``) still
+sees every one, and every run keeps it in ``Result.warnings``."""
+
+_ONCE_REGISTRY: dict = {}
+
+
 def _warn(res: Result, stacklevel: int) -> None:
     """The run's warnings, raised with ``warnings.warn`` (never touching the filters)."""
     for msg in res.warnings:
-        warnings.warn(msg, GripcoreWarning, stacklevel=stacklevel + 1)
+        if msg.startswith(ONCE_PER_PROCESS):
+            from .paper import presets
+
+            warnings.warn_explicit(msg, GripcoreWarning, presets.__file__, 1,
+                                   module=presets.__name__, registry=_ONCE_REGISTRY)
+        else:
+            warnings.warn(msg, GripcoreWarning, stacklevel=stacklevel + 1)
 
 
 def _diverged(res: Result, results: list[Result] | None = None) -> SimulationDiverged:

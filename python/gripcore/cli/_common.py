@@ -169,8 +169,9 @@ def check_names(option: str, names: Sequence[str], known: Sequence[str]) -> None
 
 
 def jsonable(v: Any) -> Any:
-    """A metric or field value as plain JSON: NaN and infinities as ``null``, numpy
-    scalars as Python ones, a per-axis array of 6 as ``{"x1": ..., ..., "y3": ...}``."""
+    """A metric or field value as plain, strict JSON: NaN as ``null``, infinities as the
+    strings ``"inf"`` and ``"-inf"`` (a time that never came is not a missing value),
+    numpy scalars as Python ones, a per-axis array of 6 as ``{"x1": ..., ..., "y3": ...}``."""
     if isinstance(v, str) or v is None:
         return v
     if type(v).__name__ in ("bool", "bool_"):
@@ -189,7 +190,9 @@ def jsonable(v: Any) -> Any:
         f = float(v)
     except (TypeError, ValueError):
         return str(v)
-    return f if math.isfinite(f) else None
+    if math.isnan(f):
+        return None
+    return f if math.isfinite(f) else ("inf" if f > 0 else "-inf")
 
 
 def dump_json(obj: Any, out: TextIO) -> None:

@@ -10,7 +10,33 @@ from typing import Any, Sequence
 from .._axes import AXES
 from ._common import UsageError
 
-__all__ = ["format_metrics", "format_sweep", "metrics_csv", "sweep_metric_names", "sweep_table"]
+__all__ = ["LAWS_WITH_NN", "format_metrics", "format_sweep", "metric_specs", "metrics_csv",
+           "shown_metrics", "sweep_metric_names", "sweep_table"]
+
+LAWS_WITH_NN: tuple[str, ...] = ("critic",)
+"""The controller kinds that have an NN: only their tables show the NN-only metrics."""
+
+
+def metric_specs() -> dict[str, dict[str, Any]]:
+    """Each metric's entry of the core's ``metrics_schema()`` (name, unit, per_axis,
+    nn_only, description), by name."""
+    from .. import _core
+
+    return {m["name"]: m for m in _core.metrics_schema()}
+
+
+def shown_metrics(metrics: dict[str, Any], kind: str | None) -> dict[str, Any]:
+    """The metrics a table for people shows: all but the NN-only ones (``rms_nn_error``)
+    for a law without an NN, where they measure nothing."""
+    if kind is None or kind in LAWS_WITH_NN:
+        return dict(metrics)
+    specs = metric_specs()
+    return {k: v for k, v in metrics.items() if not specs.get(k, {}).get("nn_only", False)}
+
+
+def _unit(name: str) -> str:
+    """A metric's unit as a table shows it (``-`` for a flag or an unknown name)."""
+    return metric_specs().get(name, {}).get("unit") or "-"
 
 
 def _fmt(v: Any) -> str:
@@ -24,20 +50,22 @@ def _fmt(v: Any) -> str:
     return f"{v:.4g}"
 
 
-def format_metrics(metrics: dict[str, Any]) -> str:
-    """The metrics as an aligned text table: scalars in column ``all``, per-axis metrics
-    one column per axis."""
-    header = ["metric", "all", *AXES]
+def format_metrics(metrics: dict[str, Any], kind: str | None = None) -> str:
+    """The metrics as an aligned text table: each metric's unit (from the core), scalars
+    in column ``all``, per-axis metrics one column per axis. With the controller ``kind``,
+    the NN-only metrics of a law without an NN are left out (:func:`shown_metrics`)."""
+    header = ["metric", "unit", "all", *AXES]
     rows = []
-    for name, value in metrics.items():
+    for name, value in shown_metrics(metrics, kind).items():
         if getattr(value, "ndim", 0) == 1 and len(value) == len(AXES):
-            rows.append([name, "", *(_fmt(x) for x in value)])
+            rows.append([name, _unit(name), "", *(_fmt(x) for x in value)])
         else:
-            rows.append([name, _fmt(value), *([""] * len(AXES))])
+            rows.append([name, _unit(name), _fmt(value), *([""] * len(AXES))])
     widths = [max(len(r[c]) for r in [header, *rows]) for c in range(len(header))]
     lines = []
     for r in [header, *rows]:
-        cells = [r[0].ljust(widths[0])] + [r[c].rjust(widths[c]) for c in range(1, len(r))]
+        cells = [r[c].ljust(widths[c]) for c in (0, 1)] + [r[c].rjust(widths[c])
+                                                         for c in range(2, len(r))]
         lines.append("  ".join(cells).rstrip())
     lines.insert(1, "-" * len(lines[0]))
     return "\n".join(lines)
@@ -75,6 +103,30 @@ def sweep_metric_names(summary_columns: Sequence[str], fields: Sequence[str]) ->
     return list(dict.fromkeys(names))
 
 
+DEFAULT_SWEEP_ORDER: tuple[str, ...] = (
+    "rms_tracking_error", "final_force_error", "force_overshoot", "contact_made",
+    "max_tracking_error", "max_penetration",
+)
+"""The metrics a sweep's default table shows first, so that the force metrics fit an
+80-column terminal; the others follow in the core's order."""
+
+
+def _metric_of(column: str) -> str:
+    """The metric behind a summary column (``NAME_count`` / ``NAME_maxabs`` -> ``NAME``)."""
+    return column.rsplit("_", 1)[0] if column.endswith(("_count", "_maxabs")) else column
+
+
+def _rank(name: str) -> int:
+    return DEFAULT_SWEEP_ORDER.index(name) if name in DEFAULT_SWEEP_ORDER else len(DEFAULT_SWEEP_ORDER)
+
+
+def _with_unit(column: str) -> str:
+    """A summary column's header with its unit: ``rms_tracking_error [m]``; a count of
+    axes (``contact_made_count``) has none."""
+    unit = metric_specs().get(_metric_of(column), {}).get("unit", "")
+    return column if not unit or column.endswith("_count") else f"{column} [{unit}]"
+
+
 def _fmt_cell(v: Any) -> str:
     if isinstance(v, str):
         return v
@@ -110,6 +162,13 @@ def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
     scols = list(summary.columns)
     fixed = {"point", "runs", "diverged", *(c for f in fields for c in field_columns(scols, f))}
     metric_cols = [c for c in summary.columns if c not in fixed]
+    kinds = {str(p.get("controller.kind")) for p in sw.points}
+    if kinds and not kinds & set(LAWS_WITH_NN):
+        specs = metric_specs()
+        metric_cols = [c for c in metric_cols
+                       if not specs.get(_metric_of(c), {}).get("nn_only", False)]
+    if not metrics:
+        metric_cols = sorted(metric_cols, key=lambda c: _rank(_metric_of(c)))
     if metrics:
         chosen = []
         for name in metrics:
@@ -120,7 +179,8 @@ def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
             chosen += hits
         metric_cols = chosen
     many = (sw.runs or 1) > 1
-    header = [*(fields or ["point"]), *(["runs"] if many else []), "diverged", *metric_cols]
+    header = [*(fields or ["point"]), *(["runs"] if many else []), "diverged",
+              *(_with_unit(c) for c in metric_cols)]
     rows = []
     first = sw.metrics.groupby("point").head(1).set_index("point")
     for _, r in summary.iterrows():

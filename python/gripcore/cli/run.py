@@ -21,6 +21,8 @@ from ._common import (
     load_config,
     print_warnings,
 )
+from ..provenance import provenance
+from ..study.saved import metric_units
 from ._tables import format_metrics, metrics_csv
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -44,6 +46,10 @@ def add_parser(sub: Any) -> None:
                         "--plot NAME-KIND.png in the current directory (NAME: the preset or "
                         "the config file's name, 'stdin' for -)")
     p.add_argument("--save", metavar="FILE.npz", help="save the result (arrays, metrics, config)")
+    p.add_argument("--animate", metavar="FILE.gif|FILE.mp4",
+                   help="write a top view of the grasp, the fingers closing on the object with "
+                        "their contact forces as arrows (.gif through Pillow, .mp4 needs "
+                        "ffmpeg; needs gripcore[plot])")
     add_output_arguments(p, "the metrics")
     p.set_defaults(func=command)
 
@@ -64,6 +70,24 @@ def check_plot_name(path: str) -> str:
             f"the name must end in one of .{', .'.join(sorted(formats))}"
         )
     return ext
+
+
+def check_animation_name(path: str) -> None:
+    """``--animate FILE``: a ``.gif``, or an ``.mp4`` where ffmpeg is installed; checked
+    before the run."""
+    from ..animate import FORMATS
+
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise UsageError(f"--animate {path}: the name must end in .gif or .mp4")
+    if suffix == ".mp4":
+        try:
+            from matplotlib.animation import FFMpegWriter
+        except ImportError:
+            return  # reported when the animation is drawn (exit 1)
+        if not FFMpegWriter.isAvailable():
+            raise UsageError(f"--animate {path}: writing .mp4 needs ffmpeg on PATH, which is "
+                             "not installed; write a .gif (Pillow) instead")
 
 
 def default_plot_name(config: str, kind: str) -> str:
@@ -104,6 +128,9 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.plot:
         check_plot_name(args.plot)
         check_writable(args.plot)
+    if args.animate:
+        check_animation_name(args.animate)
+        check_writable(args.animate)
     steps = _core.plan(cfg.to_core())
     code = 0
     res: Result | None
@@ -139,6 +166,9 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             "partial_metrics": None,
             "saved": None,
             "plot": None,
+            "animation": None,
+            "units": metric_units(),
+            "provenance": provenance(cfg),
         }
     if res.divergence is None:
         if doc is not None:
@@ -147,7 +177,7 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             out.write(metrics_csv(res.metrics))
         else:
             print(header, file=out)
-            print(format_metrics(res.metrics), file=out)
+            print(format_metrics(res.metrics, cfg.controller.kind), file=out)
     else:
         # Not results: the partial metrics of a diverged run go to stderr, labelled
         # (in JSON, as "partial_metrics" next to "diverged", "metrics" being null).
@@ -162,7 +192,7 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         elif not args.quiet:
             print(f"{header}; diverged at t={t:g} s", file=err)
             print(f"partial metrics, up to t={t:g} s (not a result):", file=err)
-            print(format_metrics(res.metrics), file=err)
+            print(format_metrics(res.metrics, cfg.controller.kind), file=err)
     if save_path is not None:
         path = res.save(save_path)
         if doc is not None:
@@ -186,6 +216,18 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             doc["plot"] = args.plot
         if note is not None:
             print(f"wrote {args.plot}", file=note)
+    if args.animate:
+        try:
+            res.animate(args.animate)
+        except ImportError as e:
+            print(f"error: {e}", file=err)
+            if doc is not None:
+                dump_json(doc, out)
+            return 1
+        if doc is not None:
+            doc["animation"] = args.animate
+        if note is not None:
+            print(f"wrote {args.animate}", file=note)
     if doc is not None:
         dump_json(doc, out)
     return code

@@ -16,6 +16,8 @@ from ..simulate import simulate
 from ..study import sweep
 from ..study.frames import field_columns, field_value
 from ..study.output import check_out
+from ..provenance import provenance
+from ..study.saved import sweep_metadata
 from ._common import (
     UsageError,
     add_config_arguments,
@@ -222,6 +224,8 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             "n_diverged": sw.n_diverged,
             "axes": list(AXES),
             "out": args.out,
+            "units": sweep_metadata(sw)["units"],
+            "provenance": provenance(sw.points[0] if sw.points else cfg),
             "rows": _rows(sw),
         }, out)
     if sw.n_diverged and not args.quiet:

@@ -15,7 +15,7 @@ import numpy as np
 
 from .._axes import AXES, N_FINGERS
 from .._atomic import atomic_path
-from .._plot_base import file_figure
+from .._plot_base import file_figure, identical_axes_note
 from ..result import Result
 
 __all__ = ["FIGURES", "write"]
@@ -30,22 +30,6 @@ FIGURES = {
     "fig8": ("case2", "pd", "forces", "Fig. 8: forces, PD, Case 2"),
     "fig9": ("case2", "pd", "force_errors", "Fig. 9: force errors, PD, Case 2"),
 }
-
-
-def _pairs(values: np.ndarray) -> str:
-    """The axes whose logged curves coincide (to 1e-12 of the largest value)."""
-    scale = max(float(np.nanmax(np.abs(values))), 1e-300)
-    seen, groups = set(), []
-    for i in range(6):
-        if i in seen:
-            continue
-        same = [j for j in range(i + 1, 6) if np.nanmax(np.abs(values[:, i] - values[:, j])) <= 1e-12 * scale]
-        if same:
-            groups.append(" = ".join(AXES[k] for k in (i, *same)))
-            seen.update(same)
-    if not groups:
-        return "every axis differs"
-    return "identical curves (symmetric geometry): " + ", ".join(groups) + "; each is drawn in its own finger's panel"
 
 
 def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, ylabel: str,
@@ -78,7 +62,7 @@ def _time_panels(res: Result, values: np.ndarray, desired: np.ndarray | None, yl
     axs[0].set_ylim(lo, hi)
     fig.suptitle(title)
     fig.text(0.5, 0.08, "t [s]", ha="center")
-    fig.text(0.5, 0.015, _pairs(values), ha="center", fontsize="small", style="italic")
+    fig.text(0.5, 0.015, identical_axes_note(values), ha="center", fontsize="small", style="italic")
     return fig
 
 

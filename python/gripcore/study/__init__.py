@@ -53,7 +53,8 @@ and raised once, per distinct message, when the sweep ends.
 The parts: :mod:`~gripcore.study.grid` (points and seeds), :mod:`~gripcore.study.executors`
 (where the runs go), :mod:`~gripcore.study.frames` (the DataFrames),
 :mod:`~gripcore.study.output` (rows streamed to a file),
-:mod:`~gripcore.study.result` (:class:`SweepResult`), :mod:`~gripcore.study.labelled`
+:mod:`~gripcore.study.result` (:class:`SweepResult`), :mod:`~gripcore.study.saved`
+(files with their provenance, :func:`load_sweep`), :mod:`~gripcore.study.labelled`
 (``SweepResult.to_xarray``), :mod:`~gripcore.study.runner` (:func:`sweep`).
 """
 
@@ -63,5 +64,6 @@ from .frames import RUN_COLUMNS
 from .grid import grid_points
 from .result import SweepResult
 from .runner import sweep
+from .saved import load_sweep
 
-__all__ = ["RUN_COLUMNS", "SweepResult", "grid_points", "sweep"]
+__all__ = ["RUN_COLUMNS", "SweepResult", "grid_points", "load_sweep", "sweep"]

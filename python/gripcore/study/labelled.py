@@ -23,8 +23,9 @@ as an :class:`xarray.Dataset` over ``(grid..., run, axis)``.
 * **Attributes.** Each variable's ``units`` (``m``, ``s``, ``N``; ``""`` for counts,
   flags and text); the dataset's ``fields`` (the swept fields, comma-separated),
   ``runs`` (0 when None), ``seed`` (the entropy, as text: it may exceed 64 bits),
-  ``controller`` and ``mode`` (``"swept"`` when the grid changes them) and ``config``
-  (the first point's config as TOML).
+  ``controller`` and ``mode`` (``"swept"`` when the grid changes them), the provenance
+  ``gripcore_version``, ``config_sha256`` (of the first point) and ``created``, and
+  ``config`` (the first point's config as TOML).
 
 netCDF: ``ds.to_netcdf(path)`` and ``xarray.open_dataset(path)`` give back the same
 values and attributes with an engine that stores uint64 and text (h5netcdf, installed by
@@ -38,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._axes import AXES, N_AXES
+from ..provenance import provenance
 from .frames import field_columns
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -45,22 +47,13 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .result import SweepResult
 
-__all__ = ["METRIC_UNITS", "to_xarray"]
+__all__ = ["metric_units", "to_xarray"]
 
-METRIC_UNITS: dict[str, str] = {
-    "rms_tracking_error": "m",
-    "max_tracking_error": "m",
-    "max_tracking_error_after_1s": "m",
-    "settling_time": "s",
-    "settling_band": "m",
-    "contact_time": "s",
-    "contact_made": "",
-    "final_force_error": "N",
-    "force_overshoot": "N",
-    "max_penetration": "m",
-    "rms_nn_error": "N",
-}
-"""The unit of each metric the core reports (``""``: a flag)."""
+def metric_units() -> dict[str, str]:
+    """The unit of each metric the core reports (``""``: a flag), from the core."""
+    from .saved import metric_units as units
+
+    return units()
 
 
 def _point_dims(sw: SweepResult) -> tuple[list[str], dict[str, Any], tuple[int, ...]]:
@@ -153,8 +146,9 @@ def to_xarray(sw: SweepResult) -> xarray.Dataset:
     for name in ("diverged_axis", "diverged_quantity"):
         text = np.array(["" if pd.isna(v) else str(v) for v in df[name]], dtype=object)
         data[name] = (row_dims, _grid(sw, text, shape, runs, "").astype(str), {"units": ""})
+    units = metric_units()
     for name, cols in sw._metrics_by_name().items():
-        unit = {"units": METRIC_UNITS.get(name, "")}
+        unit = {"units": units.get(name, "")}
         parts = [_grid(sw, _metric(df[c], pd), shape, runs, np.nan) for c in cols]
         if len(cols) == 1:
             data[name] = (row_dims, parts[0], unit)
@@ -186,6 +180,7 @@ def _attrs(sw: SweepResult) -> dict[str, Any]:
         return vals.pop() if len(vals) == 1 else "swept"
 
     return {
+        **{k: "" if v is None else str(v) for k, v in provenance(first).items()},
         "fields": ", ".join(sw.fields),
         "runs": int(sw.runs or 0),
         "seed": "" if sw.seed is None else str(sw.seed),

@@ -12,7 +12,7 @@ it finished.
   temporary file renamed over the target) at most every :data:`PARQUET_EVERY` seconds,
   and on an interruption or error.
 * When the sweep ends, the whole table, in the sweep's order, replaces the file
-  atomically.
+  atomically, with the sweep's metadata and provenance (:mod:`gripcore.study.saved`).
 
 To resume an interrupted sweep, call :func:`~gripcore.sweep` again with the same
 arguments (the same ``seed``: the rows' seeds come from it) and ``resume=True``: the rows
@@ -110,10 +110,11 @@ class RowWriter:
         self.close()
         self.flush()
 
-    def finish(self, table: pandas.DataFrame) -> Path:
-        """The sweep ended: the whole table, in order, replaces the file atomically."""
+    def finish(self, sw: Any) -> Path:
+        """The sweep ended: the whole table, in order, with the sweep's metadata
+        (:mod:`gripcore.study.saved`), replaces the file atomically."""
         self.close()
-        return write_table(table, self.path)
+        return sw.save(self.path)
 
     def close(self) -> None:
         if self._file is not None:

@@ -9,7 +9,6 @@ from dataclasses import field as dataclass_field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .._atomic import atomic_path
 from .._axes import AXES, axis_index
 from ..config import Config
 from .frames import RUN_COLUMNS, SWEEP_EXTRA, field_columns, summarize
@@ -47,6 +46,8 @@ class SweepResult:
         warnings: the distinct warnings the runs gave.
         grid: the grid's values by field, whose cartesian product the points are (the
             dimensions of :meth:`to_xarray`); None for a ``configs=`` sweep.
+        provenance: for a sweep read by :func:`gripcore.load_sweep`, what its file
+            recorded (``gripcore_version``, ``config_sha256``, ``created``); else None.
     """
 
     metrics: pandas.DataFrame
@@ -57,6 +58,7 @@ class SweepResult:
     seed: Any = None
     warnings: tuple[str, ...] = dataclass_field(default_factory=tuple)
     grid: dict[str, list[Any]] | None = None
+    provenance: dict[str, Any] | None = None
 
     def __len__(self) -> int:
         return len(self.metrics)
@@ -158,23 +160,25 @@ class SweepResult:
 
     def to_csv(self, path: str | os.PathLike[str], **kwargs: Any) -> Path:
         """Write :attr:`metrics` as CSV (no index), atomically (a temporary file renamed
-        over ``path``: a failed write leaves the old file); returns the path."""
-        path = Path(path)
-        with atomic_path(path) as tmp:
-            self.metrics.to_csv(tmp, index=False, **kwargs)
-        return path
+        over ``path``: a failed write leaves the old file), and the sweep's metadata
+        (provenance, points, units: :mod:`gripcore.study.saved`) in the sidecar
+        ``PATH.meta.json``; :func:`gripcore.load_sweep` reads both. Returns the path."""
+        from .saved import write_csv
+
+        return write_csv(self, path, **kwargs)
 
     def to_parquet(self, path: str | os.PathLike[str], **kwargs: Any) -> Path:
-        """Write :attr:`metrics` as Parquet (needs pyarrow), atomically;
-        ``pandas.read_parquet`` reads it back equal. Returns the path."""
+        """Write :attr:`metrics` as Parquet (needs pyarrow), atomically, with the sweep's
+        metadata (provenance, points, units) in the file's schema metadata;
+        ``pandas.read_parquet`` reads the rows back equal, :func:`gripcore.load_sweep`
+        the whole sweep. Returns the path."""
         try:
             import pyarrow  # noqa: F401
         except ImportError as e:
             raise ImportError(f"SweepResult.to_parquet needs pyarrow: {SWEEP_EXTRA}") from e
-        path = Path(path)
-        with atomic_path(path) as tmp:
-            self.metrics.to_parquet(tmp, index=False, **kwargs)
-        return path
+        from .saved import write_parquet
+
+        return write_parquet(self, path, **kwargs)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write :attr:`metrics` by extension: ``.csv`` or ``.parquet`` / ``.pq``."""

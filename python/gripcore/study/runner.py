@@ -153,7 +153,7 @@ def sweep(
     for w in sw.warnings:
         warnings.warn(w, GripcoreWarning, stacklevel=2)
     if writer is not None:
-        writer.finish(sw.metrics)
+        writer.finish(sw)
     return sw
 
 

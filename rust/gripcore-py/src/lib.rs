@@ -411,6 +411,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
+    m.add_function(wrap_pyfunction!(schema::metrics_schema, m)?)?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<batch::PyControllerBatch>()?;
     m.add_class::<command::PyCommand>()?;

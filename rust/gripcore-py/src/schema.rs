@@ -105,3 +105,19 @@ pub fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     }
     Ok(out)
 }
+
+/// Every metric's name, unit, shape and description, in the order a run reports them.
+#[pyfunction]
+pub fn metrics_schema(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let out = PyList::empty(py);
+    for m in gripcore::sim::metric_schema::METRICS.iter() {
+        let d = PyDict::new(py);
+        d.set_item("name", m.name)?;
+        d.set_item("unit", m.unit)?;
+        d.set_item("per_axis", m.per_axis)?;
+        d.set_item("nn_only", m.nn_only)?;
+        d.set_item("description", m.description)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}

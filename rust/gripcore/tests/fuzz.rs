@@ -418,13 +418,18 @@ fn first_non_finite_in_log(log: &Log) -> Option<(&'static str, usize)> {
 
 /// Metrics of a run that did not diverge: finite, except the documented `inf` for events
 /// that never happened (`contact_time` of an axis without contact, `settling_time` of a
-/// run that never settled).
-fn check_metrics(out: &Outcome) -> Result<(), TestCaseError> {
+/// run that never settled) and the NaN of `max_tracking_error_after_1s` for a run that
+/// ended (at `t_last`) before 1 s.
+fn check_metrics(out: &Outcome, t_last: f64) -> Result<(), TestCaseError> {
     let m = &out.metrics;
+    let after = m.max_tracking_error_after_1s;
+    prop_assert!(
+        if t_last >= 1.0 { after.is_finite() } else { after.is_nan() },
+        "max_tracking_error_after_1s = {after} for a run to t = {t_last}"
+    );
     for (name, x) in [
         ("rms_tracking_error", m.rms_tracking_error),
         ("max_tracking_error", m.max_tracking_error),
-        ("max_tracking_error_after_1s", m.max_tracking_error_after_1s),
         ("settling_band", m.settling_band),
         ("max_penetration", m.max_penetration),
         ("rms_nn_error", m.rms_nn_error),
@@ -506,7 +511,7 @@ proptest! {
     fn params_moderate_refuse_by_name_or_run_to_a_divergence_or_finite_metrics(case in cases(moderate_value())) {
         if let Some((_, out, log)) = validate_and_run(&case)? {
             if out.divergence.is_none() {
-                check_metrics(&out)?;
+                check_metrics(&out, log.t.last().copied().unwrap_or(0.0))?;
                 let bad = first_non_finite_in_log(&log);
                 prop_assert!(bad.is_none(), "no divergence reported, but the log's {:?} is not finite", bad);
             }

@@ -26,7 +26,8 @@ pub struct Metrics {
     pub rms_tracking_error: f64,
     /// Largest `|e|` over the run, m.
     pub max_tracking_error: f64,
-    /// Largest `|e|` for `t >= 1 s`, m (the paper's "within about 1 s").
+    /// Largest `|e|` for `t >= 1 s`, m (the paper's "within about 1 s"); NaN for a run
+    /// that ends before 1 s (nothing measured, rather than a perfect 0).
     pub max_tracking_error_after_1s: f64,
     /// Time after which `max |e|` stays within the settling band, s.
     pub settling_time: f64,
@@ -111,7 +112,8 @@ impl MetricsAccumulator {
             m: Metrics {
                 rms_tracking_error: 0.0,
                 max_tracking_error: 0.0,
-                max_tracking_error_after_1s: 0.0,
+                // NaN until an instant at t >= 1 s: `max` takes the other operand
+                max_tracking_error_after_1s: f64::NAN,
                 settling_time: 0.0,
                 settling_band,
                 contact_time: Vector6::repeat(f64::INFINITY),

@@ -8,6 +8,7 @@ pub mod closed_loop;
 pub mod disturbance;
 mod divergence;
 pub mod log;
+pub mod metric_schema;
 pub mod metrics;
 pub mod params;
 pub mod plant_loop;
