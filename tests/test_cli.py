@@ -61,10 +61,11 @@ def test_run_prints_metrics_table(capsys):
     # The table's value is the run's metric, to 4 significant digits.
     res = run_quiet(gripcore.presets.paper_case1("pd").replace("sim.t_end", 1.0))
     row = next(line for line in out.splitlines() if line.startswith("rms_tracking_error"))
-    assert float(row.split()[1]) == pytest.approx(res.metrics["rms_tracking_error"], rel=1e-3)
-    for name in res.metrics:
-        assert name in out
-    assert out.strip().endswith(format_metrics(res.metrics).splitlines()[-1])
+    assert row.split()[1] == "m"  # the unit, from the core's metric schema
+    assert float(row.split()[2]) == pytest.approx(res.metrics["rms_tracking_error"], rel=1e-3)
+    for name in res.metrics:  # every metric but the NN's, which pd does not have
+        assert (name in out) == (name != "rms_nn_error"), name
+    assert out.strip().endswith(format_metrics(res.metrics, "pd").splitlines()[-1])
     # The paper's fs < fc warning goes to stderr.
     assert "warning:" in captured.err and "stiction" in captured.err
 

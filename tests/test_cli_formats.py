@@ -280,7 +280,8 @@ def test_sweep_metrics_take_reduced_names(capsys):
     pytest.importorskip("pandas")
     assert main([*SWEEP, "--metrics", "contact_made_count,final_force_error", "-q"]) == 0
     header = capsys.readouterr().out.splitlines()[1].split()
-    assert header == ["controller.Kv", "diverged", "contact_made_count", "final_force_error_maxabs"]
+    assert header == ["controller.Kv", "diverged", "contact_made_count", "final_force_error_maxabs",
+                      "[N]"]  # a count has no unit, the force error is in N
 
 
 @pytest.mark.parametrize("columns", [60, 80, 120])
@@ -301,7 +302,8 @@ def test_sweep_table_shows_everything_on_a_wide_terminal(capsys, monkeypatch):
     assert main(SWEEP) == 0
     captured = capsys.readouterr()
     header = captured.out.splitlines()[1].split()
-    assert "rms_nn_error" in header and "contact_made_count" in header
+    assert "settling_time" in header and "contact_made_count" in header
+    assert "rms_nn_error" not in header  # pd has no NN: its NN error measures nothing
     assert "not shown" not in captured.err
 
 

@@ -386,7 +386,9 @@ def test_paper_preset_warns_fs_below_fc(base):
         res = gripcore.simulate(base)
     assert any("stiction" in str(w.message) for w in rec)
     assert any("fs < friction.fc" in w for w in res.warnings)
-    assert rec[0].filename == __file__  # stacklevel points at the caller
+    # the paper's own values warn from the presets' module, so that Python's default
+    # filter shows it once per process rather than at every call (gripcore.simulate)
+    assert rec[0].filename == gripcore.paper.presets.__file__
     # ... and not that the step is too large: dt = 1e-3 is fine for the reflected mass.
     assert not any("step" in str(w.message) for w in rec)
 
@@ -407,6 +409,8 @@ def test_as_printed_mass_with_large_step_warns(base):
             gripcore.simulate(cfg)
     msgs = [str(w.message) for w in rec]
     assert any("1e-3" in m and "time constant" in m for m in msgs)
+    # a warning about the run itself points at the caller
+    assert all(w.filename == __file__ for w in rec if "time constant" in str(w.message))
 
 
 def test_as_printed_mass_with_tiny_step_does_not_warn_about_the_step(base):

@@ -105,6 +105,6 @@ def test_reproduce_readme_section_is_generated(tmp_path):
     from gripcore.provenance import fingerprint
 
     line = next(ln for ln in (tmp_path / "f" / "report.md").read_text().splitlines()
-                if ln.startswith("Provenance:"))
+                if ln.startswith("Made with gripcore"))
     assert f"gripcore {gripcore.__version__}" in line
     assert fingerprint(gripcore.presets.paper_case1("critic")) in line

@@ -124,8 +124,10 @@ def test_to_xarray_netcdf_round_trip(res, tmp_path):
     np.testing.assert_array_equal(back["time"].values, res.t)
     assert back["time"].attrs["units"] == "s"
     assert tuple(str(a) for a in back["axis"].values) == gripcore.AXES
+    prov = {k: back.attrs[k] for k in ("gripcore_version", "config_sha256", "created")}
     assert back.attrs == {"controller": "critic", "mode": str(res.config.sim.mode),
-                          "config": res.config.to_toml()}
+                          "config": res.config.to_toml(), **prov}
+    assert prov["config_sha256"] == gripcore.provenance.fingerprint(res.config)
     assert Config.from_toml_str(back.attrs["config"]) == res.config
 
 
@@ -304,11 +306,14 @@ def test_torque_parts_each_on_their_own_scale(res):
                 assert [ln.get_linestyle() for ln in data] == ["-", "--"]
                 np.testing.assert_array_equal(data[0].get_ydata(), values[:, 2 * i])
                 np.testing.assert_array_equal(data[1].get_ydata(), values[:, 2 * i + 1])
-            # each row is scaled to its own term: its range covers its data, not more
-            lo, hi = row[0].get_ylim()
-            span = np.nanmax(values) - np.nanmin(values)
-            assert lo <= np.nanmin(values) and hi >= np.nanmax(values)
-            assert hi - lo <= max(1.5 * span, 1e-6) or span == 0
+            # each panel is scaled to its own term: its range covers its data, not more
+            for i, a in enumerate(row):
+                mine = values[:, 2 * i:2 * i + 2]
+                lo, hi = a.get_ylim()
+                span = np.nanmax(mine) - np.nanmin(mine)
+                assert lo <= min(np.nanmin(mine), 0.0) and hi >= max(np.nanmax(mine), 0.0)
+                assert (hi - lo <= max(1.5 * max(span, np.nanmax(np.abs(mine))), 1e-6)
+                        or np.nanmax(np.abs(mine)) == 0)
         labels = [t.get_text() for t in axs[3].get_legend().get_texts()]
         assert labels == ["tau_pd x1", "tau_pd y1"]
         assert "robust" in axs[9].get_title() and "force" in axs[12].get_title()

@@ -370,7 +370,8 @@ def test_cli_sweep_runs_seed_parquet_and_metrics(capsys, tmp_path):
     out = capsys.readouterr().out
     assert "3 grid points x 2 runs (seed 5): 6 runs, 0 diverged" in out
     header, body = _table(out, "controller.Kv")
-    assert header == ["controller.Kv", "runs", "diverged", "rms_nn_error", "contact_made_count"]
+    assert header == ["controller.Kv", "runs", "diverged", "rms_nn_error", "[N]",
+                      "contact_made_count"]  # asked for, the NN error shows even for pd
     assert [b.split()[:3] for b in body] == [["10", "2", "0"], ["20", "2", "0"], ["30", "2", "0"]]
     want = _sweep(_base(**NOISY), {"controller.Kv": [10, 20, 30]}, runs=2, seed=5)
     pd.testing.assert_frame_equal(pd.read_parquet(pq), want.metrics)

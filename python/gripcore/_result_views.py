@@ -1,5 +1,5 @@
 """The views of a :class:`~gripcore.result.Result` for notebooks and labelled-data
-tools: :func:`to_xarray` (``Result.to_xarray``) and :func:`result_html`
+tools: :func:`to_pandas` (``Result.to_pandas``), :func:`to_xarray` (``Result.to_xarray``) and :func:`result_html`
 (``Result._repr_html_``, with a small inline PNG when matplotlib is installed)."""
 
 from __future__ import annotations
@@ -14,11 +14,72 @@ import numpy as np
 from ._axes import AXES, N_AXES
 
 if TYPE_CHECKING:  # pragma: no cover
+    import pandas
     import xarray
 
     from .result import Result
 
-__all__ = ["result_html", "to_xarray"]
+__all__ = ["result_html", "to_pandas", "to_xarray"]
+
+
+def to_pandas(res: Result, layout: str, units: str) -> pandas.DataFrame:
+    """``res`` as a DataFrame: see :meth:`Result.to_pandas <gripcore.result.Result.to_pandas>`."""
+    from .result import QUANTITIES, UNITS
+
+    try:
+        import pandas as pd
+    except ImportError as e:
+        raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
+    if units not in UNITS:
+        raise ValueError(f"units must be 'columns' or 'attrs', got {units!r}")
+    bare = units == "attrs"
+    arrays = res._arrays()
+    if layout == "wide":
+        cols: dict[str, np.ndarray] = {}
+        unit_of: dict[str, str] = {"t": "s"}
+        for key, unit in QUANTITIES.items():
+            for i, ax in enumerate(AXES):
+                name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
+                cols[name] = arrays[key][:, i]
+                unit_of[f"{key}_{ax}"] = unit
+        cols["weights_norm"] = res.weights_norm
+        unit_of["weights_norm"] = ""
+        df = pd.DataFrame(cols, index=pd.Index(res.t, name="t" if bare else "t [s]"))
+        if bare:
+            df.attrs["units"] = unit_of
+        return df
+    if layout == "long" and bare:
+        df = res.to_pandas("long")
+        df.attrs["units"] = {"t": "s", **QUANTITIES, "weights_norm": ""}
+        return df.drop(columns="unit")
+    if layout == "long":
+        n = len(res)
+        frames = []
+        for key, unit in QUANTITIES.items():
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "t": np.tile(res.t, N_AXES),
+                        "axis": np.repeat(np.array(AXES, dtype=object), n),
+                        "quantity": key,
+                        "unit": unit,
+                        "value": arrays[key].T.reshape(-1),
+                    }
+                )
+            )
+        frames.append(
+            pd.DataFrame(
+                {
+                    "t": res.t,
+                    "axis": "",
+                    "quantity": "weights_norm",
+                    "unit": "",
+                    "value": res.weights_norm,
+                }
+            )
+        )
+        return pd.concat(frames, ignore_index=True)
+    raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
 
 
 def to_xarray(res: Result) -> xarray.Dataset:

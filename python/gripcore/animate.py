@@ -113,7 +113,7 @@ def animate(res: Result, path: str | os.PathLike[str], *, frames: int = 60, fps:
     dots = a.scatter(tips[0, :, 0], tips[0, :, 1], c=[f"C{i}" for i in range(N_FINGERS)], s=40, zorder=3)
     arrows = a.quiver(tips[0, :, 0], tips[0, :, 1], np.zeros(N_FINGERS), np.zeros(N_FINGERS),
                       angles="xy", scale_units="xy", scale=1.0, color="C3", width=0.008, zorder=4)
-    clock = a.text(0.02, 0.98, "", transform=a.transAxes, va="top", family="monospace")
+    clock = a.text(0.03, 0.97, "", transform=a.transAxes, va="top", family="monospace")
     a.legend(loc="lower right", fontsize="small")
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     try:

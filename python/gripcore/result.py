@@ -235,60 +235,7 @@ class Result:
         in ``df.attrs["units"]`` (column or quantity -> unit, ``"t"`` -> ``"s"``,
         ``weights_norm`` -> ``""``): ``df["q_x1"]``, ``df.attrs["units"]["q_x1"] == "m"``.
         """
-        try:
-            import pandas as pd
-        except ImportError as e:
-            raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
-        if units not in UNITS:
-            raise ValueError(f"units must be 'columns' or 'attrs', got {units!r}")
-        bare = units == "attrs"
-        arrays = self._arrays()
-        if layout == "wide":
-            cols: dict[str, np.ndarray] = {}
-            unit_of: dict[str, str] = {"t": "s"}
-            for key, unit in QUANTITIES.items():
-                for i, ax in enumerate(AXES):
-                    name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
-                    cols[name] = arrays[key][:, i]
-                    unit_of[f"{key}_{ax}"] = unit
-            cols["weights_norm"] = self.weights_norm
-            unit_of["weights_norm"] = ""
-            df = pd.DataFrame(cols, index=pd.Index(self.t, name="t" if bare else "t [s]"))
-            if bare:
-                df.attrs["units"] = unit_of
-            return df
-        if layout == "long" and bare:
-            df = self.to_pandas("long")
-            df.attrs["units"] = {"t": "s", **QUANTITIES, "weights_norm": ""}
-            return df.drop(columns="unit")
-        if layout == "long":
-            n = len(self)
-            frames = []
-            for key, unit in QUANTITIES.items():
-                frames.append(
-                    pd.DataFrame(
-                        {
-                            "t": np.tile(self.t, N_AXES),
-                            "axis": np.repeat(np.array(AXES, dtype=object), n),
-                            "quantity": key,
-                            "unit": unit,
-                            "value": arrays[key].T.reshape(-1),
-                        }
-                    )
-                )
-            frames.append(
-                pd.DataFrame(
-                    {
-                        "t": self.t,
-                        "axis": "",
-                        "quantity": "weights_norm",
-                        "unit": "",
-                        "value": self.weights_norm,
-                    }
-                )
-            )
-            return pd.concat(frames, ignore_index=True)
-        raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
+        return _views.to_pandas(self, layout, units)
 
     def to_xarray(self) -> xarray.Dataset:
         """The logged arrays as an :class:`xarray.Dataset` (needs xarray:

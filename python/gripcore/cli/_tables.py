@@ -163,11 +163,11 @@ def sweep_table(sw: Any, metrics: Sequence[str] | None = None,
     fixed = {"point", "runs", "diverged", *(c for f in fields for c in field_columns(scols, f))}
     metric_cols = [c for c in summary.columns if c not in fixed]
     kinds = {str(p.get("controller.kind")) for p in sw.points}
-    if kinds and not kinds & set(LAWS_WITH_NN):
+    if not metrics:  # by default: the force metrics early, no NN metric for laws without one
         specs = metric_specs()
-        metric_cols = [c for c in metric_cols
-                       if not specs.get(_metric_of(c), {}).get("nn_only", False)]
-    if not metrics:
+        if kinds and not kinds & set(LAWS_WITH_NN):
+            metric_cols = [c for c in metric_cols
+                           if not specs.get(_metric_of(c), {}).get("nn_only", False)]
         metric_cols = sorted(metric_cols, key=lambda c: _rank(_metric_of(c)))
     if metrics:
         chosen = []

@@ -179,9 +179,9 @@ def _provenance_line(cfg: Any) -> str:
     """Where the report came from: gripcore's version, the time, and the fingerprint of
     the Case 1 critic config the runs start from (:mod:`gripcore.provenance`)."""
     p = provenance(cfg)
-    return (f"Provenance: gripcore {p['gripcore_version']}, created {p['created']}; "
+    return (f"Made with gripcore {p['gripcore_version']} at {p['created']}; "
             f"config sha256 {p['config_sha256']} (paper Case 1, critic: "
-            "`gripcore.provenance.fingerprint(gripcore.presets.paper_case1('critic'))`).")
+            "the SHA-256 of its canonical TOML, `Config.to_toml()`).")
 
 
 def write_report(rep: Report, out: Path) -> str:
