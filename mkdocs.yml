@@ -7,12 +7,18 @@ theme:
 nav:
   - Home: index.md
   - Using gripcore: usage.md
+  - Configuration reference: config.md
   - Presets and open values: presets.md
   - The reproduction: reproduction.md
   - Example notebook: quickstart.ipynb
+  - Reliability: reliability.md
+  - The controller in your loop: controller.md
+  - MuJoCo: mujoco.md
+  - Speed: speed.md
   - API reference:
       - Python: api.md
       - Rust core: rust.md
+  - Developing gripcore: development.md
 markdown_extensions:
   - admonition
   - toc:
@@ -22,6 +28,11 @@ markdown_extensions:
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true
+  - pymdownx.arithmatex:
+      generic: true
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
 plugins:
   - search
   - mkdocs-jupyter:
@@ -31,6 +42,8 @@ plugins:
         python:
           paths: [python]
           options:
+            extensions:
+              - tools/griffe_sphinx_roles.py:SphinxRoles
             show_source: false
             show_root_heading: true
             members_order: source

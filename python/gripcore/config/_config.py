@@ -311,7 +311,7 @@ def _html_value(v: Any) -> str:
 for _name, _cls in SECTION_CLASSES.items():
     Config.__annotations__[_name] = _cls
     setattr(Config, _name, dataclasses.field(default_factory=_cls._default))
-Config = dataclasses.dataclass(frozen=True, repr=False)(Config)  # type: ignore[misc]
+dataclasses.dataclass(frozen=True, repr=False)(Config)  # in place: the same class, so that docs tools see it
 Config.__module__ = "gripcore.config"
 del _name, _cls
 
