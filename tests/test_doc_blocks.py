@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import sys
 import warnings
 from pathlib import Path
 
@@ -21,6 +22,15 @@ FENCE = re.compile(r"^(?P<indent>[ \t]*)```python[ \t]*\n(?P<body>.*?)^(?P=inden
                    re.S | re.M)
 NEEDS = re.compile(r"^#\s*needs:\s*(?P<mods>[\w., ]+)$", re.M)
 SKIP = re.compile(r"^#\s*doc-test:\s*skip\s*(?P<why>.*)$", re.M)
+
+
+@pytest.fixture(autouse=True)
+def _close_pyplot_figures():
+    """Figures made while pyplot is imported (by another test file) are pyplot's: close
+    the ones these tests made, so that no figure is left open for the tests after."""
+    yield
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
 
 
 def blocks(text: str) -> list[tuple[int, str]]:

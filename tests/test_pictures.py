@@ -23,6 +23,15 @@ TIME_KINDS = {
 }
 
 
+@pytest.fixture(autouse=True)
+def _close_pyplot_figures():
+    """Figures made while pyplot is imported (by another test file) are pyplot's: close
+    the ones these tests made, so that no figure is left open for the tests after."""
+    yield
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
+
+
 @pytest.fixture(scope="module")
 def res():
     return run_quiet(gripcore.presets.paper_case2("pd"))
