@@ -108,3 +108,22 @@ def test_the_cli(capsys, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"wrote {png}" in out
     if "matplotlib.pyplot" in sys.modules:
         assert sys.modules["matplotlib.pyplot"].get_fignums() == []
+
+
+def test_the_cli_json_quiet_and_save(capsys, tmp_path):
+    import json
+
+    from gripcore.cli import main
+
+    npz = tmp_path / "m.npz"
+    code = main(["mujoco", "paper_case1", "--controller", "pd", "--set", "sim.t_end=0.5",
+                 "--set", "reference.duration=0.5", "--format", "json", "--quiet",
+                 "--save", str(npz)])
+    captured = capsys.readouterr()
+    assert code == 0 and captured.err == ""
+    doc = json.loads(captured.out)
+    saved = gripcore.load(npz)  # the MuJoCo run, as gripcore.load reads it
+    assert doc["saved"] == str(npz) and doc["units"]["rms_tracking_error"] == "m"
+    assert doc["metrics"]["rms_tracking_error"] == pytest.approx(saved.metrics["rms_tracking_error"])
+    assert 0 <= doc["agreement"]["max_abs_dq"] < 1e-6
+    assert doc["provenance"]["config_sha256"] == gripcore.provenance.fingerprint(saved.config)

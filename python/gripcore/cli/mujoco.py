@@ -125,7 +125,7 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                           "final_abs_dforce": float(abs(a.mujoco.force[n - 1]
                                                         - a.gripcore.force[n - 1]).max())},
             "grasp": grasp, "saved": None if save_path is None else str(save_path),
-            "plot": args.plot, "provenance": provenance(cfg),
+            "plot": args.plot, "provenance": provenance(a.mujoco.config),
         }, out)
     return 0
 
