@@ -37,7 +37,7 @@ from .errors import ConfigError, GripcoreWarning, ResultFileError, SimulationDiv
 from .paper import presets
 from .result import Result, load
 from .simulate import simulate, simulate_many
-from .study import SweepResult, sweep
+from .study import SweepResult, load_sweep, sweep
 from .tuning import CompareResult, TuneResult, compare_tuned, tune
 
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
@@ -70,6 +70,7 @@ __all__ = [
     "__version__",
     "compare_tuned",
     "load",
+    "load_sweep",
     "plot",
     "presets",
     "sample",
