@@ -24,8 +24,8 @@ PLANNED_PATHS = frozenset({
     "rust/gripcore/src/sim/closed_loop",
 })
 # Switches docs/design.md marks "planned": remove each once the schema has it.
-PLANNED_FIELDS = frozenset({"controller.rho_sign", "force.setpoint"})
-PLANNED_WORDS = frozenset({("controller.basis", "normalized")})
+PLANNED_FIELDS: frozenset[str] = frozenset()
+PLANNED_WORDS: frozenset[tuple[str, str]] = frozenset()
 LINK = re.compile(r"\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 
 
