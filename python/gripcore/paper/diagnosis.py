@@ -27,22 +27,11 @@ from ..result import Result
 from . import claims as _claims
 from . import presets
 from .jobs import Job, Outcome
+from .screen import (SCREEN_DT, SCREEN_LOG, SCREEN_T_END, SEARCH_SCREEN_T_END, SERIES_DT, SERIES_T_END, STROKE,
+                     screen_config, screen_text)
 
 __all__ = ["Diagnosis", "SCREEN_T_END", "SERIES_DT", "SERIES_T_END", "analyse", "jobs", "rk4_limit"]
 
-SERIES_T_END = 0.05
-"""s: the dt-halving series and the one-change screens."""
-SCREEN_T_END = SERIES_T_END
-"""s: the as-printed critic's runs in the readings table stop here (it has run away by then)."""
-SEARCH_SCREEN_T_END = 0.025
-"""s: the search's screen of each subset of switches under the as-printed mass: the printed
-critic passes 0.1 m, twice the stroke, after 12 ms (the readings table), so 25 ms tell a runaway."""
-SCREEN_LOG = 1e-4
-"""s: the screens' log interval."""
-SERIES_DT = (1e-6, 5e-7, 2.5e-7)
-SCREEN_DT = 5e-7
-STROKE = 0.05
-"""m: the fingers' travel. In the screen a run "runs away" when its error exceeds it."""
 RK4_LIMIT = 2.785
 """RK4's stability limit on the real axis, ``|lambda dt|``."""
 
@@ -72,12 +61,6 @@ def rk4_limit(cfg: Config) -> float:
     if c.kind == "critic" and c.eps > 0:
         rate += _axis0(c.K) / c.eps
     return RK4_LIMIT * mass(cfg) / rate
-
-
-def screen_config(over: Mapping[str, object], dt: float = SCREEN_DT, t_end: float = SERIES_T_END) -> Config:
-    cfg = presets.paper_case1("critic")
-    return cfg.replace_many({"gripper.mass_formula": "as-printed", "sim.dt": dt, "sim.t_end": t_end,
-                             "sim.log_every": max(1, int(round(SCREEN_LOG / dt))), **over})
 
 
 def series_name(dt: float) -> str:
@@ -110,18 +93,6 @@ def jobs() -> list[Job]:
             for r in REST_T_END for q in ("logistic", "centered")]
     out += [Job(f"diag/change/{name}", "diagnosis", screen_config(over)) for name, over, _ in CHANGES]
     return out
-
-
-def screen_text(o: Outcome) -> tuple[str, bool]:
-    """The screen's outcome in words, and whether it ran away (or diverged)."""
-    if o.result is None:
-        return f"diverged: {o.diverged}", True
-    r = o.result
-    e = r.q - r.q_des
-    emax = float(np.abs(e).max())
-    nn = float(np.abs(r.tau_parts["nn"]).max())
-    return (f"e1({r.t[-1]:.3g} s) = {e[-1, 0]:.4g} m, max abs(e) {emax:.3g} m, max abs NN torque {nn:.3g} N",
-            emax > STROKE)
 
 
 def mechanism(d: "Diagnosis") -> str:

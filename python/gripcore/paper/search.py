@@ -10,7 +10,7 @@ search and its budget, fixed in advance:
   full horizon (60 runs beside the readings' own), PD from the readings;
 - at the ``as-printed`` reading the critic needs 5e-7 s steps (about 200 CPU seconds for
   one full run), outside the budget: each subset is screened over the first
-  :data:`diagnosis.SEARCH_SCREEN_T_END` = 25 ms of Case 1 (16 runs), by when the printed
+  :data:`screen.SEARCH_SCREEN_T_END` = 25 ms of Case 1 (16 runs), by when the printed
   critic has run past the 50 mm stroke, and a subset that survives the screen is named as
   such, not judged;
 - "beats PD" is :func:`beats_pd`: C1 reproduced (in the band and at most 1/2 of
@@ -31,7 +31,7 @@ from typing import Callable, Mapping, Sequence
 from ..config import Config
 from ..result import Result
 from . import claims as _claims
-from . import diagnosis
+from . import screen
 from .jobs import Job, Outcome
 
 __all__ = ["SWITCHES", "Search", "analyse", "beats_pd", "compare", "jobs", "subsets"]
@@ -116,13 +116,13 @@ def jobs(readings: Sequence, config: Callable[..., Config]) -> list[Job]:
     out = []
     by_name = {r.name: r for r in readings}
     out.append(Job("search/as-printed/as printed/screen", "search",
-                   diagnosis.screen_config({}, t_end=diagnosis.SEARCH_SCREEN_T_END)))
+                   screen.screen_config({}, t_end=screen.SEARCH_SCREEN_T_END)))
     for sub in subsets()[1:]:
         for name in FULL_READINGS:
             for case in ("case1", "case2"):
                 out.append(Job(f"search/{name}/{label(sub)}/{case}", "search",
                                config(case, "critic", by_name[name], overrides(sub))))
-        out.append(Job(f"search/as-printed/{label(sub)}/screen", "search", diagnosis.screen_config(overrides(sub), t_end=diagnosis.SEARCH_SCREEN_T_END)))
+        out.append(Job(f"search/as-printed/{label(sub)}/screen", "search", screen.screen_config(overrides(sub), t_end=screen.SEARCH_SCREEN_T_END)))
     return out
 
 
@@ -167,7 +167,7 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
         o = outcomes.get(key)
         if o is None:
             continue
-        text, away = diagnosis.screen_text(o)
+        text, away = screen.screen_text(o)
         screen.append((sub, text, away))
     winners = [r for r in rows if r.beats == "beats"]
     size = min((len(r.sub) for r in winners), default=None)
@@ -196,8 +196,8 @@ def report_lines(s: Search) -> list[str]:
         v = r.verdicts
         lines.append(f"| {label(r.sub)} | {r.reading} | {v.get('C1')} | {v.get('C2')} | {v.get('C3')} | "
                      f"{v.get('C4')} | {v.get('C5')} | {'**' + r.beats + '**' if r.beats != 'no' else 'no'} | {r.why} |")
-    lines += ["", f"The as-printed reading, screened over the first {diagnosis.SEARCH_SCREEN_T_END:g} s of Case 1 "
-              f"(dt = {diagnosis.SCREEN_DT:g} s):", "", "| changes | screen | runs away |", "|---|---|---|"]
+    lines += ["", f"The as-printed reading, screened over the first {screen.SEARCH_SCREEN_T_END:g} s of Case 1 "
+              f"(dt = {screen.SCREEN_DT:g} s):", "", "| changes | screen | runs away |", "|---|---|---|"]
     lines += [f"| {label(sub)} | {text} | {'yes' if away else 'no'} |" for sub, text, away in s.screen]
     survivors = [label(sub) for sub, _, away in s.screen if not away]
     lines += ["", ("Survive the screen (a full run is outside the budget, so they are not judged): "

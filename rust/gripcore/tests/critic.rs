@@ -37,7 +37,7 @@ fn filtered_error_and_weights_stay_bounded_under_a_sine_disturbance() {
 }
 
 /// The continuous loop carries the critic's weights through a step's stages as
-/// coefficients (`control::weight_stages`); the same law with its 144 weights formed at
+/// coefficients (`control::critic::weight_stages`); the same law with its 144 weights formed at
 /// every stage (the dense form: the critic behind `InScalar` in `f64`, whose stages are
 /// its state) is the same RK4, rounded differently, so a 12 s run of each agrees to
 /// rounding at every logged sample: positions to 1e-13 m (here they are equal) and the

@@ -270,7 +270,7 @@ pub(super) fn validate(c: &Config) -> Result<Params, ConfigErrors> {
             critic: CriticParams {
                 gamma: k.Gamma,
                 p: k.P,
-                b: crate::control::design::Design::new(k.B),
+                b: crate::control::critic::design::Design::new(k.B),
                 k: k.K,
                 eps: k.eps,
                 kappa: k.kappa,

@@ -3,19 +3,16 @@
 //! derivative. The closed loop decides how that derivative is integrated: with the plant
 //! by RK4 (continuous mode) or by forward Euler at the control rate (sampled mode). In
 //! RK4's stages a law's state takes its [`Controller::Stage`] form: the state itself, or
-//! for the critic its weights as coefficients ([`weight_stages`]).
+//! for the critic its weights as coefficients ([`critic::weight_stages`]).
 //!
 //! Every controller is generic over its scalar `T` ([`Real`]: `f64` by default, or `f32`),
 //! built from validated `f64` parameters by `new` and converted by `cast`.
 
 pub mod clocked;
 pub mod critic;
-pub mod critic_state;
-pub mod design;
 pub mod exact;
 pub mod force;
 pub mod law;
-pub mod nn;
 pub mod observer;
 pub mod pd;
 pub mod pid;
@@ -23,8 +20,6 @@ pub mod position;
 pub mod sampled;
 pub mod scalar;
 pub mod signals;
-pub mod squash;
-pub mod weight_stages;
 
 use crate::integrate::State;
 use crate::{Real, Vec6};
@@ -87,7 +82,7 @@ pub trait Controller<T: Real = f64> {
 
     /// The state's form at the stages of one RK4 step of the continuous loop: the state
     /// itself for most laws ([`crate::dense_stages!`]); the critic carries its weights as
-    /// coefficients ([`weight_stages`]).
+    /// coefficients ([`critic::weight_stages`]).
     type Stage: State;
     /// What a step's stages record for its end (`()` for most laws).
     type Memo;

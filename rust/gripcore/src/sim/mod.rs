@@ -13,11 +13,10 @@ pub mod params;
 pub mod plant_loop;
 pub mod reference;
 pub mod run;
-pub mod switches;
 pub mod warnings;
 
 pub use closed_loop::{ClosedLoop, Step};
+pub use params::Switches;
 pub use params::{Mode, Params, SimParams};
 pub use plant_loop::PlantLoop;
 pub use run::{run, Outcome};
-pub use switches::Switches;

@@ -3,10 +3,23 @@
 
 use super::disturbance::{Disturbance, SensorNoise};
 use super::reference::Reference;
-use super::switches::Switches;
 use crate::control::ControllerParams;
 use crate::plant::Gripper;
 use crate::Vector6;
+
+/// What a continuous-mode step does where the right-hand side jumps inside it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Switches {
+    /// Locate each switch and meet it: which axes touch the object (the force gate and
+    /// the contact law) and whether the path is still moving are frozen over a step;
+    /// where the step ends on the other side, the crossing is located by regula falsi on
+    /// the frozen (smooth) dynamics, the step is taken to it, and the rest with the new
+    /// side. RK4 keeps its order across contacts and the end of the path. The default.
+    Locate,
+    /// Plain fixed-step RK4 straight across, each stage on the side its state is on
+    /// (first order at a switch).
+    Ignore,
+}
 
 /// How the controller is coupled to the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

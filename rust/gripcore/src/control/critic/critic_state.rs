@@ -4,7 +4,7 @@
 //! matrix as the state is kept, or their coefficients at the stages of a continuous RK4
 //! step ([`super::weight_stages`]).
 
-use super::critic::{Weights, INPUTS};
+use super::{Weights, INPUTS};
 use crate::integrate::State;
 use crate::{Real, Vec6};
 

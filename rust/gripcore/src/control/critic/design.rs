@@ -3,7 +3,7 @@
 //! (the default `B` selects `v`), `B h` picks those entries instead of a dense 6 x 24
 //! product.
 
-use super::critic::{DesignMatrix, Input};
+use super::{DesignMatrix, Input};
 use crate::{Real, Vec6};
 
 /// The design matrix `B` and, when it only selects (and scales) inputs, which one each
@@ -81,8 +81,8 @@ impl<T: Real> Design<T> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::default_design_matrix;
     use super::*;
-    use crate::control::critic::default_design_matrix;
 
     /// A selecting `B` gives the dense product's values, and a non-finite input the
     /// dense product's NaNs.

@@ -2,7 +2,7 @@
 //! `f_hat = W^T phi(h)` (3.21) and the weight update `W' = Gamma phi s^T - kappa Gamma W`
 //! (3.26), so each column is read while it is in cache.
 
-use super::critic::{Input, Weights, INPUTS};
+use super::{Input, Weights, INPUTS};
 use crate::{Real, Vec6};
 
 /// `f_hat = W^T phi` (3.21), returned, and `W' = gamma phi s^T - leak W` (3.26, with

@@ -2,7 +2,7 @@
 //! `sigma` of the critic signal `R = P sigma(r) + rho` (3.20) and its slope `sigma'` of
 //! (3.26), (3.28), (3.29), with the switches that choose them (errata E9, E11).
 
-use super::critic::Input;
+use super::Input;
 use crate::{Real, Vec6};
 
 /// The basis `phi` of the action NN (3.21).

@@ -22,8 +22,8 @@
 //! (for `W^T phi`) and the step writes them once, where the dense form streamed them
 //! through the rate and each of RK4's passes at every stage.
 
-use super::critic::{Input, Weights, INPUTS};
 use super::critic_state::CriticState;
+use super::{Input, Weights, INPUTS};
 use crate::dot::dot;
 use crate::{Real, Vec6};
 use nalgebra::SVector;

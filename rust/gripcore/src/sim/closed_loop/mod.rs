@@ -8,15 +8,17 @@
 //!   its state by forward Euler ([`crate::control::sampled::SampledController::update`]); the torque is held (zero-
 //!   order hold) while the plant takes `substeps` RK4 steps.
 
+mod check;
+mod switches;
+
 use super::disturbance::{Draw, Environment};
-use super::divergence::{controller_fault, divergence_at, first_bad, sample_divergence, within};
+use super::divergence::sample_divergence;
 use super::log::Record;
-use super::params::{Params, SimParams};
+use super::params::{Params, SimParams, Switches};
 use super::reference::Reference;
-use super::switches::{Modes, Switches};
 use crate::control::sampled::tick;
 use crate::control::{f_of_h, Command, Controller, Desired, Measurement, Setpoint, Truth};
-use crate::error::{Divergence, Quantity, POSITION_BOUND};
+use crate::error::Divergence;
 use crate::integrate::{rk4_in_place, Rate};
 use crate::plant::{Gripper, PlantEval, PlantState};
 use crate::Vector6;
@@ -27,6 +29,15 @@ struct Sensed {
     measurement: Measurement,
     truth: Truth,
     setpoint: Setpoint,
+}
+
+/// The discrete side of each switch, frozen over a step when switches are located.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Modes {
+    /// Which axes touch the object.
+    pub touching: [bool; crate::AXES],
+    /// Whether the reference is still travelling.
+    pub moving: bool,
 }
 
 /// The joined state of plant and controller (continuous mode).
@@ -165,15 +176,6 @@ impl<C: Controller> ClosedLoop<C> {
 }
 
 impl<C: Controller> Model<C> {
-    /// The sides of the switches at a state: what a stage sees when they are not frozen.
-    #[inline]
-    fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
-        Modes {
-            touching: self.plant.contact.touching(q),
-            moving: t < self.reference.duration,
-        }
-    }
-
     #[inline(always)]
     fn sense(&self, t: f64, x: &PlantState, draw: &Draw, modes: &Modes) -> Sensed {
         let (friction, z_dot) = self.plant.friction.eval(&x.v, &x.z);
@@ -392,29 +394,6 @@ impl<C: Controller> ClosedLoop<C> {
             .controller
             .evaluate(c, &s.measurement, &s.truth, &s.setpoint);
         (cmd, s)
-    }
-
-    /// Whether the state now is out of bounds or not finite; also takes its weights' norm
-    /// for the next sample.
-    fn check(&mut self, t: f64) -> Option<Divergence> {
-        let (x, state) = &self.state;
-        let controller = &self.model.controller;
-        // NaN unless the controller's state is finite throughout.
-        self.weights_norm = controller.finite_weights_norm(state);
-        // The fast path: one branch-free pass; only a failing state is searched.
-        let fine = within(&x.q, POSITION_BOUND)
-            & within(&x.v, f64::MAX)
-            & within(&x.z, f64::MAX)
-            & self.weights_norm.is_finite();
-        if fine {
-            return None;
-        }
-        let found = first_bad(&x.q, POSITION_BOUND)
-            .map(|i| (i, Quantity::Position))
-            .or_else(|| first_bad(&x.v, f64::MAX).map(|i| (i, Quantity::Velocity)))
-            .or_else(|| first_bad(&x.z, f64::MAX).map(|i| (i, Quantity::Bristle)))
-            .or_else(|| controller_fault(controller, state));
-        found.map(|fault| divergence_at(t, fault, &x.q))
     }
 
     /// Advance one step (one control period in sampled mode) and say what happened. At

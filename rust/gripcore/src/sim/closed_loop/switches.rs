@@ -1,35 +1,13 @@
 //! Switches inside a continuous-mode step: where the right-hand side jumps (a finger
 //! touches or leaves the object, the path ends), fixed-step RK4 drops to first order.
-//! With [`Switches::Locate`] the sides are frozen over a step and every crossing inside it
+//! With [`crate::sim::Switches::Locate`] the sides are frozen over a step and every crossing inside it
 //! is located by regula falsi on the frozen, smooth dynamics and met exactly.
 
-use super::closed_loop::{Joined, Model};
-use super::disturbance::Draw;
+use super::{Joined, Model, Modes};
 use crate::control::Controller;
 use crate::plant::PlantState;
-
-/// What a continuous-mode step does where the right-hand side jumps inside it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Switches {
-    /// Locate each switch and meet it: which axes touch the object (the force gate and
-    /// the contact law) and whether the path is still moving are frozen over a step;
-    /// where the step ends on the other side, the crossing is located by regula falsi on
-    /// the frozen (smooth) dynamics, the step is taken to it, and the rest with the new
-    /// side. RK4 keeps its order across contacts and the end of the path. The default.
-    Locate,
-    /// Plain fixed-step RK4 straight across, each stage on the side its state is on
-    /// (first order at a switch).
-    Ignore,
-}
-
-/// The discrete side of each switch, frozen over a step when switches are located.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Modes {
-    /// Which axes touch the object.
-    pub touching: [bool; crate::AXES],
-    /// Whether the reference is still travelling.
-    pub moving: bool,
-}
+use crate::sim::disturbance::Draw;
+use crate::Vector6;
 
 /// Most switches met inside one step (a contact on each axis and the path end, twice).
 const MAX_SWITCHES_PER_STEP: usize = 14;
@@ -71,6 +49,15 @@ fn locate(
 }
 
 impl<C: Controller> Model<C> {
+    /// The sides of the switches at a state: what a stage sees when they are not frozen.
+    #[inline]
+    pub(super) fn modes_of(&self, t: f64, q: &Vector6) -> Modes {
+        Modes {
+            touching: self.plant.contact.touching(q),
+            moving: t < self.reference.duration,
+        }
+    }
+
     /// Whether the step from `t` of length `h` whose plant ends at `end` on the sides
     /// `modes` crosses a switch: a contact side that differs at its end, or the path's end
     /// inside it.
