@@ -13,7 +13,8 @@ use pyo3::types::{PyDict, PyTuple};
 
 use crate::arrays::time;
 use crate::command::{check_out, setpoint_dict, write_out, PyCommand};
-use crate::tick::{core_dict, inputs, kind_name, max_gap_of, params_of, z_source_name, Tick};
+use crate::tick::{core_dict, inputs, max_gap_of, params_of, Tick};
+use gripcore::config::schema::Word;
 
 /// One control tick from Python: the core's `SampledController` with `dt` taken from `t`.
 #[pyclass(module = "gripcore._core", name = "Controller")]
@@ -92,13 +93,13 @@ impl PyController {
     /// The control law: "pd", "pid", "exact" or "critic".
     #[getter]
     fn kind(&self) -> &'static str {
-        kind_name(self.tick.kind)
+        self.tick.kind.word()
     }
 
     /// Where the critic's `z` comes from when `update` gets no `z=`.
     #[getter]
     fn z_source(&self) -> &'static str {
-        z_source_name(self.tick.z_default())
+        self.tick.z_default().word()
     }
 
     /// The nominal control period, s.
@@ -153,7 +154,7 @@ impl PyController {
         let t = self.tick.last_t().map_or("None".into(), |t| format!("{t}"));
         format!(
             "Controller(kind={:?}, period={}, t={t})",
-            kind_name(self.tick.kind),
+            self.tick.kind.word(),
             self.tick.period(),
         )
     }

@@ -6,7 +6,7 @@
 use gripcore::control::critic::ZSource;
 use gripcore::control::law::WithController;
 use gripcore::control::{Controller, ControllerKind};
-use gripcore::plant::{Internals, Plant, Reading, Simulated};
+use gripcore::plant::{Measurement, Plant, Simulated, Truth};
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, PlantLoop};
 use gripcore::{Params, Vector6};
@@ -22,7 +22,7 @@ fn arr<'py>(py: Python<'py>, v: &Vector6) -> Bound<'py, PyAny> {
     PyArray1::from_slice(py, v.as_slice()).into_any()
 }
 
-fn reading_tuple<'py>(py: Python<'py>, r: &Reading) -> PyResult<Bound<'py, PyTuple>> {
+fn reading_tuple<'py>(py: Python<'py>, r: &Measurement) -> PyResult<Bound<'py, PyTuple>> {
     PyTuple::new(py, [arr(py, &r.q), arr(py, &r.v), arr(py, &r.lambda)])
 }
 
@@ -92,7 +92,7 @@ impl PyPlant {
 
     /// What no sensor measures: `(z, friction)`, the bristle state (m) and friction force (N).
     fn internals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let i = self.sim.internals().unwrap_or(Internals {
+        let i = self.sim.internals().unwrap_or(Truth {
             z: Vector6::zeros(),
             friction: Vector6::zeros(),
         });
@@ -196,13 +196,13 @@ impl PyFriction {
 /// after the loop.
 struct External<'py> {
     obj: Bound<'py, PyAny>,
-    reading: Reading,
-    internals: Option<Internals>,
+    reading: Measurement,
+    internals: Option<Truth>,
     has_internals: bool,
     error: Option<PyErr>,
 }
 
-fn parse_reading(out: &Bound<'_, PyAny>, call: &str) -> PyResult<Reading> {
+fn parse_reading(out: &Bound<'_, PyAny>, call: &str) -> PyResult<Measurement> {
     let wrong = || {
         PyValueError::new_err(format!(
             "plant.{call} must return (q, v, force), three arrays of 6; got {}",
@@ -217,14 +217,14 @@ fn parse_reading(out: &Bound<'_, PyAny>, call: &str) -> PyResult<Reading> {
         let x = t.get_item(i)?;
         vec6_any(&x, &format!("plant.{call}'s {name}"))
     };
-    Ok(Reading {
+    Ok(Measurement {
         q: item(0, "q")?,
         v: item(1, "v")?,
         lambda: item(2, "force")?,
     })
 }
 
-fn parse_internals(obj: &Bound<'_, PyAny>) -> PyResult<Option<Internals>> {
+fn parse_internals(obj: &Bound<'_, PyAny>) -> PyResult<Option<Truth>> {
     let out = obj.call_method0("internals")?;
     if out.is_none() {
         return Ok(None);
@@ -238,7 +238,7 @@ fn parse_internals(obj: &Bound<'_, PyAny>) -> PyResult<Option<Internals>> {
     if t.len() != 2 {
         return Err(wrong());
     }
-    Ok(Some(Internals {
+    Ok(Some(Truth {
         z: vec6_any(&t.get_item(0)?, "plant.internals()'s z")?,
         friction: vec6_any(&t.get_item(1)?, "plant.internals()'s friction")?,
     }))
@@ -257,7 +257,7 @@ impl External<'_> {
 }
 
 impl Plant for External<'_> {
-    fn read(&self) -> Reading {
+    fn read(&self) -> Measurement {
         self.reading
     }
     fn step(&mut self, tau: &Vector6, dt: f64) {
@@ -267,14 +267,14 @@ impl Plant for External<'_> {
         if let Err(e) = self.try_step(tau, dt) {
             self.error = Some(e);
             let nan = Vector6::repeat(f64::NAN);
-            self.reading = Reading {
+            self.reading = Measurement {
                 q: nan,
                 v: nan,
                 lambda: nan,
             };
         }
     }
-    fn internals(&self) -> Option<Internals> {
+    fn internals(&self) -> Option<Truth> {
         self.internals
     }
 }

@@ -2,6 +2,7 @@
 //! core's clocked `SampledController`, the setpoint, the `z=` / `friction=` rules, the
 //! state as named arrays; and the checks every input passes before anything changes.
 
+use gripcore::config::schema::Word;
 use gripcore::control::clocked::{ClockError, Clocked};
 use gripcore::control::critic::{Critic, CriticState, Weights, ZSource, INPUTS};
 use gripcore::control::exact::Exact;
@@ -120,23 +121,6 @@ pub(crate) struct Inputs {
 
 pub(crate) fn clock_error(e: ClockError) -> PyErr {
     PyValueError::new_err(e.to_string())
-}
-
-pub(crate) fn z_source_name(z: ZSource) -> &'static str {
-    match z {
-        ZSource::True => "true",
-        ZSource::Observer => "observer",
-        ZSource::Zero => "zero",
-    }
-}
-
-pub(crate) fn kind_name(k: ControllerKind) -> &'static str {
-    match k {
-        ControllerKind::Pd => "pd",
-        ControllerKind::Pid => "pid",
-        ControllerKind::Exact => "exact",
-        ControllerKind::Critic => "critic",
-    }
 }
 
 /// A named array as numpy: a vector, or a matrix of `rows x cols`.
@@ -260,7 +244,7 @@ impl Tick {
                 } else {
                     "observer"
                 },
-                z_source_name(self.z_source)
+                self.z_source.word()
             )));
         }
         if x.friction.is_none() && self.kind == ControllerKind::Exact {

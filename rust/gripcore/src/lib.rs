@@ -113,7 +113,7 @@ pub mod plant;
 pub mod sim;
 
 /// A per-axis quantity: one value for each of the six axes `x1, y1, x2, y2, x3, y3`.
-pub type Vector6 = nalgebra::SVector<f64, 6>;
+pub type Vector6 = Vec6<f64>;
 
 /// A per-axis quantity in the scalar `T` (the controllers run in `f32` or `f64`).
 pub type Vec6<T> = nalgebra::SVector<T, 6>;

@@ -19,38 +19,23 @@ pub use simulated::Simulated;
 
 use crate::Vector6;
 
-/// What a plant's sensors read at an instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Reading {
-    /// Position `q`, m.
-    pub q: Vector6,
-    /// Velocity `v`, m/s.
-    pub v: Vector6,
-    /// Contact force `lambda`, N.
-    pub lambda: Vector6,
-}
-
-/// What no sensor measures but a simulated plant knows: the LuGre bristle state and the
-/// friction force. A simulation hands it to the controllers that need it (the exact-model
-/// oracle, the critic with `z_source = "true"`) and to the log.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Internals {
-    /// Bristle state `z`, m.
-    pub z: Vector6,
-    /// Friction force `F`, N.
-    pub friction: Vector6,
-}
+/// What a plant's sensors read at an instant (`q`, `v`, `lambda`) is the controllers'
+/// [`Measurement`]; what no sensor measures but a simulated plant knows (the LuGre bristle
+/// state and the friction force) is their [`Truth`]: a simulation hands it to the
+/// controllers that need it (the exact-model oracle, the critic with `z_source = "true"`)
+/// and to the log.
+pub use crate::control::signals::{Measurement, Truth};
 
 /// A plant a control loop drives: it gives `q, v, lambda`, and moves on under a torque
 /// held for `dt` seconds (a zero-order hold).
 pub trait Plant {
     /// The sensors now.
-    fn read(&self) -> Reading;
+    fn read(&self) -> Measurement;
     /// Advance `dt` seconds holding `tau`.
     fn step(&mut self, tau: &Vector6, dt: f64);
     /// What only a simulation knows (`None`, the default, for hardware or a plant that
     /// does not say).
-    fn internals(&self) -> Option<Internals> {
+    fn internals(&self) -> Option<Truth> {
         None
     }
 }

@@ -2,7 +2,7 @@
 //! state, advanced by RK4 substeps under a held torque, as a firmware loop or an external
 //! driver would meet real hardware.
 
-use super::{Gripper, Internals, Plant, PlantState, Reading};
+use super::{Gripper, Measurement, Plant, PlantState, Truth};
 use crate::integrate::rk4;
 use crate::Vector6;
 
@@ -29,8 +29,8 @@ impl Simulated {
 }
 
 impl Plant for Simulated {
-    fn read(&self) -> Reading {
-        Reading {
+    fn read(&self) -> Measurement {
+        Measurement {
             q: self.state.q,
             v: self.state.v,
             lambda: self.gripper.contact.force(&self.state.q),
@@ -49,8 +49,8 @@ impl Plant for Simulated {
         }
     }
 
-    fn internals(&self) -> Option<Internals> {
-        Some(Internals {
+    fn internals(&self) -> Option<Truth> {
+        Some(Truth {
             z: self.state.z,
             friction: self.gripper.eval(&self.state).friction,
         })

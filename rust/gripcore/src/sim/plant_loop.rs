@@ -109,10 +109,7 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
             v: reading.v + draw.velocity,
             lambda: reading.lambda + draw.force,
         };
-        let truth = internals.map_or_else(Truth::unknown, |x| Truth {
-            z: x.z,
-            friction: x.friction,
-        });
+        let truth = internals.unwrap_or_else(Truth::unknown);
         let setpoint = Setpoint {
             desired: self.reference.at(t),
             lambda_d: self.lambda_d,
@@ -275,9 +272,9 @@ mod tests {
     fn a_plant_that_goes_bad_diverges() {
         struct Bad(u32);
         impl Plant for Bad {
-            fn read(&self) -> crate::plant::Reading {
+            fn read(&self) -> crate::plant::Measurement {
                 let x = if self.0 > 3 { f64::NAN } else { 0.0 };
-                crate::plant::Reading {
+                crate::plant::Measurement {
                     q: Vector6::zeros(),
                     v: Vector6::zeros(),
                     lambda: Vector6::repeat(x),
