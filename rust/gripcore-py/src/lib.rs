@@ -11,6 +11,7 @@ mod errors;
 mod many;
 mod memory;
 mod output;
+mod outputs;
 mod plant;
 mod schema;
 mod tick;
@@ -411,6 +412,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .call_method1("register", (at_exit,))?;
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
+    m.add_function(wrap_pyfunction!(outputs::outputs, m)?)?;
+    m.add_function(wrap_pyfunction!(outputs::geometry, m)?)?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<batch::PyControllerBatch>()?;
     m.add_class::<command::PyCommand>()?;

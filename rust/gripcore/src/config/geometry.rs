@@ -6,6 +6,13 @@
 
 use crate::Vector6;
 
+/// The names of the six axes, in the order of every per-axis value: finger `i` (1-based)
+/// owns axes `2 (i - 1)` (its x) and `2 (i - 1) + 1` (its y).
+pub const AXIS_NAMES: [&str; crate::AXES] = ["x1", "y1", "x2", "y2", "x3", "y3"];
+
+/// The number of fingers, each with an x and a y axis.
+pub const FINGERS: usize = crate::AXES / 2;
+
 /// Angular positions of fingers 1, 2, 3 around the object, degrees.
 pub const FINGER_ANGLES_DEG: [f64; 3] = [45.0, 165.0, 285.0];
 

@@ -9,6 +9,7 @@ pub mod disturbance;
 mod divergence;
 pub mod log;
 pub mod metrics;
+pub mod outputs;
 pub mod params;
 pub mod plant_loop;
 pub mod reference;
