@@ -9,6 +9,7 @@ nav:
   - Using gripcore: usage.md
   - Presets and open values: presets.md
   - The reproduction: reproduction.md
+  - Glossary: glossary.md
   - Example notebook: quickstart.ipynb
   - API reference:
       - Python: api.md
