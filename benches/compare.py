@@ -50,13 +50,11 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import time
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence
 
 import numpy as np
 
@@ -70,6 +68,7 @@ from scipy.integrate import solve_ivp  # noqa: E402
 
 import gripcore  # noqa: E402
 from numpy_model import PLANT, Model, N  # noqa: E402
+from compare_timing import Row, cheapest, deviation, log, once, sci, timed  # noqa: E402
 
 LOG_DT = 0.01  # the log grid every tool is compared on, s
 DT_LADDER = (1e-2, 5e-3, 2e-3, 1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5)
@@ -77,74 +76,6 @@ RTOL_LADDER = tuple(10.0 ** -k for k in range(3, 13))
 ATOL_SCALE = 1e-2  # atol = ATOL_SCALE * rtol (m-sized states: rtol relative to 1 cm)
 REF_DT = 1e-5
 RATE, SUBSTEPS, REF_SUBSTEPS = 1000.0, 10, 100
-
-
-def log(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
-
-
-def sci(x: float) -> str:
-    return f"{x:.0e}".replace("e-0", "e-").replace("e+0", "e")
-
-
-# ---------------------------------------------------------------------- bookkeeping
-
-
-@dataclass
-class Row:
-    controller: str
-    group: str  # rows of a group are compared with the group's gripcore row
-    tool: str
-    setting: str
-    runs: int
-    wall: float  # median, s
-    dev: float  # max |q - q_ref|, m
-    evals: str  # work done: steps or right-hand-side evaluations
-    met: Optional[bool] = None  # None: the tolerance does not apply to this row
-    baseline: bool = False
-
-
-def timed(fn: Callable[[], object], runs: int, first: Optional[Tuple[float, object]] = None):
-    """Median wall time of ``runs`` calls of ``fn`` and the last result. ``first``: a run
-    already made (time, result), counted as one of the runs."""
-    times, out = [], None
-    if first is not None:
-        times.append(first[0])
-        out = first[1]
-    while len(times) < runs:
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
-
-
-def once(fn: Callable[[], object]) -> Tuple[float, object]:
-    t0 = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t0, out
-
-
-def deviation(q: np.ndarray, q_ref: np.ndarray) -> float:
-    if q.shape != q_ref.shape:
-        raise ValueError(f"log grids differ: {q.shape} vs {q_ref.shape}")
-    return float(np.max(np.abs(q - q_ref)))
-
-
-def cheapest(settings: Sequence, run: Callable, q_of: Callable, q_ref: np.ndarray, tol: float,
-             name: str, ladder_log: List[str]):
-    """Scan ``settings`` from the cheapest; return (setting, (time, result), dev, met) of the
-    first whose deviation is <= tol, else of the last (most accurate) one."""
-    tried = []
-    for s in settings:
-        first = once(lambda: run(s))
-        dev = deviation(q_of(first[1]), q_ref)
-        tried.append(f"{sci(s)}: {dev:.1e}")
-        log(f"    {name} {sci(s)}: dev {dev:.2e}, {first[0]:.3f} s")
-        if dev <= tol:
-            ladder_log.append(f"{name}: " + ", ".join(tried) + "  -> " + sci(s))
-            return s, first, dev, True
-    ladder_log.append(f"{name}: " + ", ".join(tried) + "  -> none meets the tolerance")
-    return s, first, dev, False
 
 
 # ---------------------------------------------------------------------- the tools
