@@ -1,6 +1,8 @@
-"""The Python package's layout: no import cycle, no file over 400 lines, no default value
-of a physical parameter written in Python, presets that are data, and one registry each for
-the CLI's controllers and plot kinds."""
+"""The Python package's layout: no import cycle, no file of the package over 400 lines and
+no source or test file of the repository over 450, no default value of a physical parameter
+and no output name, unit or axis name written in Python, ``dir(gripcore)`` the documented
+surface, presets that are data, and one registry each for the CLI's controllers and plot
+kinds."""
 
 from __future__ import annotations
 
@@ -140,6 +142,101 @@ def test_no_file_over_400_lines(name):
 def test_the_stub_is_short_too():
     stub = PACKAGE / "_core.pyi"
     assert len(stub.read_text(encoding="utf-8").splitlines()) <= MAX_LINES
+
+
+REPO = PACKAGE.parent.parent
+MAX_REPO_LINES = 450
+SOURCE_DIRS = ("python", "rust", "tests", "benches", "examples", "docs")
+
+
+def _repo_sources() -> list[Path]:
+    out = []
+    for d in SOURCE_DIRS:
+        for ext in ("*.py", "*.pyi", "*.rs"):
+            out += [p for p in (REPO / d).rglob(ext) if "target" not in p.relative_to(REPO).parts]
+    return sorted(out)
+
+
+def test_no_source_or_test_file_of_the_repository_over_450_lines():
+    files = _repo_sources()
+    assert REPO / "rust" / "gripcore" / "src" / "lib.rs" in files and Path(__file__) in files
+    long = {str(p.relative_to(REPO)): n for p in files
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_REPO_LINES}
+    assert long == {}, f"over {MAX_REPO_LINES} lines: {long}"
+
+
+# ---------------------------------------------------------------- the documented surface
+
+#: The submodules the package's docstring documents, attributes of ``gripcore`` once imported.
+DOCUMENTED_SUBMODULES = {"cli", "config", "errors", "mujoco", "paper", "plot", "result", "result_file",
+                         "simulate", "study"}
+
+
+def test_dir_of_gripcore_is_all_and_the_documented_submodules():
+    public = {n for n in dir(gripcore) if not n.startswith("_")}
+    surface = set(gripcore.__all__) - {"__version__"}  # `plot`, `simulate` are in both
+    assert public - (DOCUMENTED_SUBMODULES - surface) == surface
+    assert {"Any", "sys", "importlib", "annotations"}.isdisjoint(dir(gripcore))
+    for name in DOCUMENTED_SUBMODULES:
+        assert f":mod:`~gripcore.{name}`" in gripcore.__doc__, name
+        module = importlib.import_module(f"gripcore.{name}")
+        assert name in surface or getattr(gripcore, name) is module
+
+
+# ---------------------------------------------------------------- outputs and axes live in the core
+
+
+def _code_strings(path: Path) -> list[ast.Constant]:
+    """The string literals of a module, docstrings left out."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    docs = {id(n.body[0].value) for n in ast.walk(tree)
+            if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+            and n.body and isinstance(n.body[0], ast.Expr) and isinstance(n.body[0].value, ast.Constant)}
+    # a bare string after an assignment documents it (attribute docstrings)
+    docs |= {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Expr) and isinstance(n.value, ast.Constant)}
+    return [n for n in ast.walk(tree)
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and id(n) not in docs]
+
+
+OUTPUT_NAMES = {o["name"] for o in _core.outputs()}
+OUTPUT_UNITS = {o["unit"] for o in _core.outputs()}
+
+
+def test_the_core_names_the_outputs_axes_and_geometry():
+    outs = _core.outputs()
+    assert [o["name"] for o in outs][:2] == ["t", "q"] and outs[-1]["name"] == "weights_norm"
+    assert {o["name"]: o["unit"] for o in outs}["force"] == "N"
+    assert all(o["description"] and o["equation"] and o["dims"][0] == "time" for o in outs)
+    assert tuple(_core.geometry()["axes"]) == gripcore.AXES
+    res = gripcore.simulate({"sim": {"t_end": 0.01}})
+    per_axis = {o["name"] for o in outs if o["dims"] == ("time", "axis")}
+    assert per_axis == set(gripcore.result.QUANTITIES)
+    assert res.to_pandas(units="attrs").attrs["units"]["force_x1"] == "N"
+
+
+def test_no_axis_name_is_written_in_python():
+    axes = set(_core.geometry()["axes"])
+    for name, path in SOURCES.items():
+        found = sorted({c.value for c in _code_strings(path)} & axes)
+        assert not found, f"{path} writes the axis names {found}: use gripcore.AXES"
+
+
+def test_no_output_name_table_or_unit_is_written_in_python():
+    for name, path in SOURCES.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Dict):
+                pairs = [(k.value, v.value) for k, v in zip(node.keys, node.values)
+                         if isinstance(k, ast.Constant) and isinstance(v, ast.Constant)]
+                # a unit table {"q": "m", ...}, or a record {"quantity": "z", "unit": "m"}
+                units = [(k, v) for k, v in pairs if k in OUTPUT_NAMES and isinstance(v, str) and v in OUTPUT_UNITS]
+                names = [v for k, v in pairs if k not in ("unit", "units") and v in OUTPUT_NAMES]
+                units += [(k, v) for k, v in pairs if k in ("unit", "units") and names and v in OUTPUT_UNITS]
+                assert not units, f"{path}:{node.lineno} writes the units {units}: they are the core's"
+            if isinstance(node, (ast.Tuple, ast.List, ast.Set, ast.Dict)):
+                items = node.keys if isinstance(node, ast.Dict) else node.elts
+                names = [e.value for e in items if isinstance(e, ast.Constant) and e.value in OUTPUT_NAMES]
+                assert len(names) < 3, f"{path}:{node.lineno} lists the outputs {names}: use _core.outputs()"
 
 
 # ---------------------------------------------------------------- defaults live in the core

@@ -17,15 +17,13 @@ schema (every field, default, unit, rule and word) and validates every config. T
 is laid out by role: :mod:`~gripcore.config` (:class:`Config`), :mod:`~gripcore.simulate`,
 :mod:`~gripcore.result`, :mod:`~gripcore.errors`, :mod:`~gripcore.plot` (needs
 ``pip install 'gripcore[plot]'``), :mod:`~gripcore.study` (sweeps: ``pip install
-'gripcore[sweep]'``), :mod:`~gripcore.paper` (presets, claims, reproduction) and
-:mod:`~gripcore.cli`.
+'gripcore[sweep]'``), :mod:`~gripcore.paper` (presets, claims, reproduction),
+:mod:`~gripcore.result_file` (the result file's format), :mod:`~gripcore.mujoco` (the same
+gripper in MuJoCo, imported on first use) and :mod:`~gripcore.cli`.
 """
 
-from __future__ import annotations
-
-import importlib
-import sys
-from typing import Any
+import importlib as _importlib
+import sys as _sys
 
 from . import plot
 from ._axes import AXES
@@ -39,13 +37,13 @@ from .simulate import simulate, simulate_many
 from .study import SweepResult, sweep
 
 # ``gripcore.presets`` is gripcore.paper.presets, under its old name too for ``import``.
-sys.modules[f"{__name__}.presets"] = presets
+_sys.modules[f"{__name__}.presets"] = presets
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     # ``gripcore.mujoco`` on first use: importing it needs no MuJoCo, running it does.
     if name == "mujoco":
-        return importlib.import_module(f"{__name__}.mujoco")
+        return _importlib.import_module(f"{__name__}.mujoco")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [

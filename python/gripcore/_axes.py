@@ -6,13 +6,17 @@ Axes are ordered ``(x1, y1, x2, y2, x3, y3)``: finger ``i`` (1-based) owns axes
 
 from __future__ import annotations
 
-AXES: tuple[str, ...] = ("x1", "y1", "x2", "y2", "x3", "y3")
+from . import _core
+
+_GEOMETRY = _core.geometry()
+
+AXES: tuple[str, ...] = tuple(_GEOMETRY["axes"])
 """Axis names, in the order every per-axis array uses."""
 
 N_AXES: int = len(AXES)
 """Number of axes (6)."""
 
-N_FINGERS: int = 3
+N_FINGERS: int = int(_GEOMETRY["fingers"])
 """Number of fingers (3), each with an x and a y axis."""
 
 

@@ -27,6 +27,25 @@ class SchemaEntry(TypedDict):
     rule: str
     words: list[str] | None
 
+class OutputEntry(TypedDict):
+    """One logged quantity, as :func:`outputs` lists it."""
+
+    name: str
+    dims: tuple[str, ...]
+    unit: str
+    description: str
+    equation: str
+
+class Geometry(TypedDict):
+    """The axes, the fingers and the default geometry, as :func:`geometry` gives them."""
+
+    axes: tuple[str, ...]
+    fingers: int
+    finger_angles_deg: tuple[float, float, float]
+    object_radius: float
+    start_radius: float
+    default_contact_points: tuple[float, ...]
+
 class ErrorEntry(TypedDict):
     """One violation in :attr:`ConfigError.errors`: ``index`` is the axis (0..5) of a
     per-axis value, ``[row, column]`` of a ``B`` entry (``axis`` then names the row's
@@ -89,6 +108,16 @@ def schema() -> list[SchemaEntry]:
 def default_config() -> dict[str, dict[str, Any]]:
     """The defaults as a nested dict, every section and field: a per-axis default is a
     float when it is the same on all six axes, else a list of six."""
+
+def outputs() -> list[OutputEntry]:
+    """Every logged quantity in the order of the log (``t`` first, ``weights_norm`` last):
+    its name, dims (``("time",)`` or ``("time", "axis")``), SI unit, description and the
+    equation it comes from."""
+
+def geometry() -> Geometry:
+    """The axes' names (``x1`` ... ``y3``), the number of fingers and the default geometry:
+    the fingers' angles (degrees), the object's radius and the fingers' start radius (m),
+    and the default contact points they give (m, per axis)."""
 
 def validate(cfg: dict[str, Any]) -> None:
     """Check a nested dict of sections (missing sections and fields take their defaults;

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._axes import AXES, N_AXES
+from ._outputs import QUANTITIES, TIME, UNIT_OF, WEIGHTS_NORM
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
@@ -24,8 +25,6 @@ __all__ = ["result_html", "to_xarray"]
 def to_xarray(res: Result) -> xarray.Dataset:
     """``res`` as an :class:`xarray.Dataset`: see :meth:`Result.to_xarray
     <gripcore.result.Result.to_xarray>`."""
-    from .result import QUANTITIES
-
     try:
         import xarray as xr
     except ImportError as e:
@@ -35,9 +34,9 @@ def to_xarray(res: Result) -> xarray.Dataset:
         key: (("time", "axis"), arrays[key], {"units": unit})
         for key, unit in QUANTITIES.items()
     }
-    data_vars["weights_norm"] = (("time",), res.weights_norm, {"units": ""})
+    data_vars[WEIGHTS_NORM] = (("time",), res.weights_norm, {"units": UNIT_OF[WEIGHTS_NORM]})
     coords = {
-        "time": ("time", res.t, {"units": "s", "long_name": "time t"}),
+        "time": ("time", res.t, {"units": UNIT_OF[TIME], "long_name": "time t"}),
         "axis": ("axis", list(AXES)),
     }
     attrs = {

@@ -21,6 +21,7 @@ from ._axes import AXES, N_AXES, axis_index
 from .config import Config
 from .result_file import FORMAT_VERSION as _FORMAT_VERSION
 from .result_file import read_result_file, result_path
+from ._outputs import QUANTITIES, TIME, UNIT_OF, WEIGHTS_NORM
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -28,25 +29,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
 __all__ = ["AXES", "QUANTITIES", "UNITS", "Result", "load", "result_path"]
-
-QUANTITIES: dict[str, str] = {
-    "q": "m",
-    "q_des": "m",
-    "v": "m/s",
-    "v_des": "m/s",
-    "z": "m",
-    "force": "N",
-    "force_des": "N",
-    "tau": "N",
-    "tau_pd": "N",
-    "tau_nn": "N",
-    "tau_robust": "N",
-    "tau_force": "N",
-    "f_true": "N",
-    "f_hat": "N",
-}
-"""Per-axis logged quantities (core key -> unit). ``tau`` is the generalized force on
-the finger axis, N (``M v' = tau - F - lambda - tau_d`` with ``M`` in kg)."""
 
 UNITS: tuple[str, ...] = ("columns", "attrs")
 """Where :meth:`Result.to_pandas` puts the units: in the column names (``"q_x1 [m]"``,
@@ -97,7 +79,7 @@ class Result:
 
     def __init__(self, data: Mapping[str, Any], config: Config) -> None:
         """Build from the dict returned by ``gripcore._core.simulate`` and its Config."""
-        missing = [k for k in ("t", "weights_norm", "metrics", *QUANTITIES) if k not in data]
+        missing = [k for k in (TIME, WEIGHTS_NORM, "metrics", *QUANTITIES) if k not in data]
         if missing:
             raise ValueError(f"simulation output lacks {', '.join(missing)}")
         t = np.asarray(data["t"], dtype=np.float64).reshape(-1)
@@ -231,21 +213,21 @@ class Result:
         arrays = self._arrays()
         if layout == "wide":
             cols: dict[str, np.ndarray] = {}
-            unit_of: dict[str, str] = {"t": "s"}
+            unit_of: dict[str, str] = {TIME: UNIT_OF[TIME]}
             for key, unit in QUANTITIES.items():
                 for i, ax in enumerate(AXES):
                     name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
                     cols[name] = arrays[key][:, i]
                     unit_of[f"{key}_{ax}"] = unit
             cols["weights_norm"] = self.weights_norm
-            unit_of["weights_norm"] = ""
-            df = pd.DataFrame(cols, index=pd.Index(self.t, name="t" if bare else "t [s]"))
+            unit_of[WEIGHTS_NORM] = UNIT_OF[WEIGHTS_NORM]
+            df = pd.DataFrame(cols, index=pd.Index(self.t, name=TIME if bare else f"{TIME} [{UNIT_OF[TIME]}]"))
             if bare:
                 df.attrs["units"] = unit_of
             return df
         if layout == "long" and bare:
             df = self.to_pandas("long")
-            df.attrs["units"] = {"t": "s", **QUANTITIES, "weights_norm": ""}
+            df.attrs["units"] = dict(UNIT_OF)
             return df.drop(columns="unit")
         if layout == "long":
             n = len(self)
@@ -267,8 +249,8 @@ class Result:
                     {
                         "t": self.t,
                         "axis": "",
-                        "quantity": "weights_norm",
-                        "unit": "",
+                        "quantity": WEIGHTS_NORM,
+                        "unit": UNIT_OF[WEIGHTS_NORM],
                         "value": self.weights_norm,
                     }
                 )

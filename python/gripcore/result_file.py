@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ._axes import N_AXES
+from ._outputs import QUANTITIES, TIME, WEIGHTS_NORM
 from .config import Config
 from .errors import ConfigError, ResultFileError
 
@@ -23,11 +24,9 @@ __all__ = ["FORMAT_VERSION", "QUANTITY_KEYS", "read_result_file", "result_path"]
 FORMAT_VERSION = 1
 """The version of the file layout this gripcore writes and reads."""
 
-QUANTITY_KEYS: tuple[str, ...] = (
-    "q", "q_des", "v", "v_des", "z", "force", "force_des",
-    "tau", "tau_pd", "tau_nn", "tau_robust", "tau_force", "f_true", "f_hat",
-)
-"""The per-axis arrays of a result file (as :data:`gripcore.result.QUANTITIES`)."""
+QUANTITY_KEYS: tuple[str, ...] = tuple(QUANTITIES)
+"""The per-axis arrays of a result file (the core's per-axis outputs,
+:data:`gripcore.result.QUANTITIES`)."""
 
 def result_path(path: str | os.PathLike[str]) -> Path:
     """The file :meth:`Result.save` writes for ``path``: ``.npz`` appended when there is
@@ -40,7 +39,7 @@ def result_path(path: str | os.PathLike[str]) -> Path:
     raise ValueError(f"cannot save a result as {str(p)!r}: the name must end in .npz (or have no suffix)")
 
 
-_ARRAYS = ("t", "weights_norm", *QUANTITY_KEYS)
+_ARRAYS = (TIME, WEIGHTS_NORM, *QUANTITY_KEYS)
 _TEXTS = ("config", "metrics")
 
 

@@ -7,6 +7,7 @@ import argparse
 import warnings
 from typing import Any, TextIO
 
+from .._axes import AXES
 from ..errors import SimulationDiverged
 from ._common import add_config_arguments, load_config, print_warnings
 from ._tables import format_metrics
@@ -96,8 +97,8 @@ def figure(a: Any) -> Any:
 
     fig = file_figure(figsize=(7, 7))
     axes = fig.subplots(3, 1, sharex=True)
-    for k, name in enumerate(("x1", "x2", "y2")):
-        j = ("x1", "y1", "x2", "y2", "x3", "y3").index(name)
+    for k, j in enumerate((0, 2, 3)):  # finger 1's x, finger 2's x and y
+        name = AXES[j]
         axes[0].plot(a.gripcore.t, 1e3 * a.gripcore.q[:, j], color=f"C{k}", label=f"{name} gripcore")
         axes[0].plot(a.mujoco.t, 1e3 * a.mujoco.q[:, j], "--", color=f"C{k}", label=f"{name} MuJoCo")
         axes[1].plot(a.gripcore.t, a.gripcore.force[:, j], color=f"C{k}")

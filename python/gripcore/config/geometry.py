@@ -17,18 +17,20 @@ view of :func:`gripcore.plot.plot_paths` draws it so.
 
 from __future__ import annotations
 
-from ._schema import DEFAULTS, expand
+from .. import _core
 
 __all__ = ["DEFAULT_CONTACT_POINTS", "FINGER_ANGLES_DEG", "OBJECT_RADIUS", "START_RADIUS"]
 
-FINGER_ANGLES_DEG: tuple[float, float, float] = (45.0, 165.0, 285.0)
-"""Angular positions of fingers 1, 2, 3 around the object, degrees."""
+_GEOMETRY = _core.geometry()
 
-OBJECT_RADIUS: float = 0.03
-"""Radius of the default disc object, m."""
+FINGER_ANGLES_DEG: tuple[float, float, float] = tuple(_GEOMETRY["finger_angles_deg"])
+"""Angular positions of fingers 1, 2, 3 around the object, degrees (the core's)."""
 
-START_RADIUS: float = 0.08
-"""Distance of the fingers' start from the object's centre, m."""
+OBJECT_RADIUS: float = float(_GEOMETRY["object_radius"])
+"""Radius of the default disc object, m (the core's)."""
 
-DEFAULT_CONTACT_POINTS: tuple[float, ...] = tuple(expand(DEFAULTS["contact"]["points"]))
+START_RADIUS: float = float(_GEOMETRY["start_radius"])
+"""Distance of the fingers' start from the object's centre, m (the core's)."""
+
+DEFAULT_CONTACT_POINTS: tuple[float, ...] = tuple(_GEOMETRY["default_contact_points"])
 """Contact point ``qs`` per axis (x1, y1, x2, y2, x3, y3), m: the core's default."""
