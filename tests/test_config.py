@@ -1,10 +1,11 @@
 """Configuration: errors that name the field, equivalent inputs, TOML round trips,
-replace(), per-axis scalars, warnings."""
+replace(), per-axis scalars (the warnings a config gives: ``test_config_warnings.py``)."""
 
 from __future__ import annotations
 
 import math
 import warnings
+from decimal import Decimal
 
 import numpy as np
 import pytest
@@ -322,6 +323,21 @@ def test_replace_keyword_form(base):
     assert new.diff(base) == {"controller.Kv": (30.0, 20.0), "sim.dt": (5e-4, 1e-3)}
 
 
+def test_a_decimal_is_a_number_in_replace_the_run_the_controller_and_a_batch(base):
+    # Decimal is not a numbers.Real: it was stored as given, validated by the core, and
+    # then refused (TypeError) by simulate, Controller and simulate_many.
+    cfg = base.replace_many({"controller.Kv": Decimal("30"), "sim.t_end": Decimal("0.01")})
+    ref = base.replace_many({"controller.Kv": 30.0, "sim.t_end": 0.01})
+    assert cfg == ref and type(cfg.controller.Kv) is float and type(cfg.sim.t_end) is float
+    assert_results_identical(run_quiet(cfg), run_quiet(ref))
+    assert gripcore.Controller(cfg).kind == "pd"
+    d = {"sim": {"t_end": Decimal("0.01"), "log_every": Decimal("2")}}
+    [many] = gripcore.simulate_many([d])
+    assert len(many.t) == len(run_quiet(ref.replace("sim.log_every", 2)).t) == 6
+    with pytest.raises(ConfigError, match=r"sim\.t_end"):
+        base.replace("sim.t_end", Decimal("NaN"))
+
+
 # ------------------------------------------------------------------ per-axis scalars
 
 
@@ -376,52 +392,6 @@ def test_partial_toml_takes_defaults(tmp_path):
     path.write_text('[controller]\nkind = "pid"\n\n[sim]\nt_end = 0.5\n', encoding="utf-8")
     cfg = Config.from_toml(path)
     assert cfg == Config().replace_many({"controller.kind": "pid", "sim.t_end": 0.5})
-
-
-# ------------------------------------------------------------------ warnings
-
-
-def test_paper_preset_warns_fs_below_fc(base):
-    with pytest.warns(GripcoreWarning, match=r"fs < friction\.fc") as rec:
-        res = gripcore.simulate(base)
-    assert any("stiction" in str(w.message) for w in rec)
-    assert any("fs < friction.fc" in w for w in res.warnings)
-    assert rec[0].filename == __file__  # stacklevel points at the caller
-    # ... and not that the step is too large: dt = 1e-3 is fine for the reflected mass.
-    assert not any("step" in str(w.message) for w in rec)
-
-
-def test_no_stiction_warning_when_fs_exceeds_fc(base):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", GripcoreWarning)
-        res = gripcore.simulate(base.replace("friction.fs", 0.3))
-    assert res.warnings == ()
-
-
-def test_as_printed_mass_with_large_step_warns(base):
-    cfg = base.replace_many(
-        {"gripper.mass_formula": "as-printed", "sim.t_end": 5e-3, "friction.fs": 0.3}
-    )
-    with pytest.warns(GripcoreWarning, match="step") as rec:
-        with pytest.raises(gripcore.SimulationDiverged):
-            gripcore.simulate(cfg)
-    msgs = [str(w.message) for w in rec]
-    assert any("1e-3" in m and "time constant" in m for m in msgs)
-
-
-def test_as_printed_mass_with_tiny_step_does_not_warn_about_the_step(base):
-    cfg = base.replace_many(
-        {"gripper.mass_formula": "as-printed", "sim.t_end": 1e-4, "sim.dt": 1e-6}
-    )
-    with warnings.catch_warnings(record=True) as rec:
-        warnings.simplefilter("always")
-        gripcore.simulate(cfg)
-    assert not any("step" in str(w.message) for w in rec)
-
-
-def test_start_inside_object_warns(base):
-    with pytest.warns(GripcoreWarning, match="inside the object"):
-        gripcore.simulate(base.replace_many({"reference.start": 0.06, "friction.fs": 0.3}))
 
 
 # ------------------------------------------------------------------ property: TOML round trip

@@ -8,6 +8,7 @@ name and rule.
 
 from __future__ import annotations
 
+import decimal
 import numbers
 from typing import Any, Mapping
 
@@ -24,7 +25,9 @@ def _scalar(v: Any) -> Any:
 
 
 def _is_number(v: Any) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+    """A real number: ``numbers.Real`` (int, float, Fraction, numpy's) or a ``Decimal``,
+    which the ``numbers`` tower leaves out of ``Real``; not a bool."""
+    return isinstance(v, (numbers.Real, decimal.Decimal)) and not isinstance(v, bool)
 
 
 def _float(v: Any) -> Any:
@@ -44,6 +47,8 @@ def _int(v: Any) -> Any:
     if isinstance(v, numbers.Integral) and not isinstance(v, bool):
         return int(v)
     if isinstance(v, float) and v.is_integer():
+        return int(v)
+    if isinstance(v, decimal.Decimal) and v.is_finite() and v == v.to_integral_value():
         return int(v)
     return v
 
