@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import math
 from pathlib import Path
 
 import pytest
@@ -207,7 +208,12 @@ def test_the_core_names_the_outputs_axes_and_geometry():
     assert [o["name"] for o in outs][:2] == ["t", "q"] and outs[-1]["name"] == "weights_norm"
     assert {o["name"]: o["unit"] for o in outs}["force"] == "N"
     assert all(o["description"] and o["equation"] and o["dims"][0] == "time" for o in outs)
-    assert tuple(_core.geometry()["axes"]) == gripcore.AXES
+    geo = _core.geometry()
+    assert tuple(geo["axes"]) == gripcore.AXES and geo["fingers"] == 3
+    # the default contact point of an axis: the travel 80 - 30 mm along it, |cos| or |sin|
+    th = math.radians(geo["finger_angles_deg"][1])
+    assert geo["default_contact_points"][2:4] == pytest.approx((0.05 * abs(math.cos(th)), 0.05 * abs(math.sin(th))))
+    assert gripcore.config.DEFAULT_CONTACT_POINTS == tuple(DEFAULTS["contact"]["points"])
     res = gripcore.simulate({"sim": {"t_end": 0.01}})
     per_axis = {o["name"] for o in outs if o["dims"] == ("time", "axis")}
     assert per_axis == set(gripcore.result.QUANTITIES)
