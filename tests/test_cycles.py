@@ -14,8 +14,7 @@ from import_graph import ROOT, cycles, python_edges, python_graph, rust_edges, r
 
 def test_the_package_has_no_cycle_with_imports_in_functions_counted():
     graph = python_graph(ROOT / "python" / "gripcore")
-    # the graph holds imports inside functions (the plot functions import matplotlib's
-    # and the result's names only when called)
+    # the graph holds imports inside functions: the diagnosis imports the search in one
     assert "gripcore.paper.search" in graph["gripcore.paper.diagnosis"]
     assert "gripcore._core" in graph["gripcore._outputs"]
     assert cycles(graph) == []
