@@ -14,6 +14,7 @@ nav:
   - The reproduction: reproduction.md
   - Objects and grasps: objects.md
   - Design: design.md
+  - Glossary: glossary.md
   - Example notebook: quickstart.ipynb
   - Reliability: reliability.md
   - The controller in your loop: controller.md

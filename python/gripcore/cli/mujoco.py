@@ -7,9 +7,9 @@ import argparse
 import warnings
 from typing import Any, TextIO
 
-from ..errors import SimulationDiverged
 from .._atomic import atomic_path, check_writable
 from .._axes import AXES
+from ..errors import SimulationDiverged
 from ..provenance import provenance
 from ..result import result_path
 from ..study.saved import metric_units

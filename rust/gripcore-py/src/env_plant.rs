@@ -4,7 +4,7 @@
 //! `Controller` and this plant is `simulate` in that mode to the last bit, noise and all.
 //! Shared by `Plant` and `PlantBatch`.
 
-use gripcore::plant::{Plant, Reading, Simulated};
+use gripcore::plant::{Plant, Measurement, Simulated};
 use gripcore::sim::disturbance::{Disturbance, Draw, Environment, SensorNoise};
 use gripcore::{Params, Vector6};
 
@@ -70,11 +70,11 @@ impl EnvPlant {
     }
 
     /// The sensors: the plant's reading plus this period's noise.
-    pub fn read(&self) -> Reading {
+    pub fn read(&self) -> Measurement {
         let r = self.sim.read();
         match self.env {
             None => r,
-            Some(_) => Reading {
+            Some(_) => Measurement {
                 q: r.q + self.draw.position,
                 v: r.v + self.draw.velocity,
                 lambda: r.lambda + self.draw.force,

@@ -14,6 +14,7 @@ mod many;
 mod memory;
 mod object;
 mod output;
+mod outputs;
 mod plant;
 mod plant_batch;
 mod schema;
@@ -417,6 +418,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(schema::schema, m)?)?;
     m.add_function(wrap_pyfunction!(schema::default_config, m)?)?;
     m.add_function(wrap_pyfunction!(schema::metrics_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(outputs::outputs, m)?)?;
+    m.add_function(wrap_pyfunction!(outputs::geometry, m)?)?;
     m.add_class::<controller::PyController>()?;
     m.add_class::<batch::PyControllerBatch>()?;
     m.add_class::<command::PyCommand>()?;

@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use gripcore::plant::Reading;
+use gripcore::plant::Measurement;
 use gripcore::Vector6;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -36,7 +36,7 @@ fn readings<'py>(py: Python<'py>, plants: &[EnvPlant]) -> PyResult<Bound<'py, Py
         Vec::with_capacity(6 * n),
     );
     for p in plants {
-        let r: Reading = p.read();
+        let r: Measurement = p.read();
         q.extend_from_slice(r.q.as_slice());
         v.extend_from_slice(r.v.as_slice());
         f.extend_from_slice(r.lambda.as_slice());
