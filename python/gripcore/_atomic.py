@@ -1,30 +1,59 @@
 """Atomic file writes: the new content goes to a temporary file in the same directory,
 which is renamed over the target only once it is complete. A write that fails part-way
-(disk full, Ctrl-C, a crash) leaves the old file as it was, never a truncated one."""
+(disk full, Ctrl-C, a crash) leaves the old file as it was, never a truncated one.
+Through a symbolic link the link's target is replaced (the link stays); the new file
+keeps the permission bits of the one it replaces; a long name keeps working (the
+temporary name is cut to fit)."""
 
 from __future__ import annotations
 
 import contextlib
 import os
 import secrets
+import stat
 from pathlib import Path
 from typing import IO, Iterator
 
-__all__ = ["atomic_file", "atomic_path", "check_writable"]
+__all__ = ["NAME_MAX", "atomic_file", "atomic_path", "check_writable"]
+
+
+NAME_MAX = 255
+"""The longest file name most file systems take, bytes."""
+
+
+def _final(path: Path) -> Path:
+    """The file a write to ``path`` replaces: through a symbolic link, its target (so that
+    the link stays a link, to the new content)."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
 def _temporary(path: Path) -> tuple[Path, int]:
-    """A new file next to ``path`` (same directory, so the rename is atomic), created
-    with the permissions a plain ``open(path, "w")`` would give it (``0o666`` less the
-    umask), and its descriptor."""
+    """A new file next to the file ``path`` names (same directory, so the rename is
+    atomic; through a symbolic link, next to its target), created with the permissions a
+    plain ``open(path, "w")`` would give it (``0o666`` less the umask), and its
+    descriptor. The temporary name is cut to fit :data:`NAME_MAX`."""
+    path = _final(path)
+    room = NAME_MAX - len(".") - len(".01234567.tmp")
+    name = path.name
+    while len(name.encode("utf-8", "surrogateescape")) > room:
+        name = name[:-1]
     for _ in range(100):
-        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+        tmp = path.with_name(f".{name}.{secrets.token_hex(4)}.tmp")
         try:
             fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
         except FileExistsError:
             continue
         return tmp, fd
     raise FileExistsError(f"cannot create a temporary file next to {path}")  # pragma: no cover
+
+
+def _replace(tmp: Path, path: Path) -> None:
+    """Rename ``tmp`` over the file ``path`` names (through a link, its target), giving
+    it the permission bits of the file it replaces (a 0600 file stays 0600)."""
+    target = _final(path)
+    with contextlib.suppress(FileNotFoundError):
+        os.chmod(tmp, stat.S_IMODE(os.stat(target).st_mode))
+    os.replace(tmp, target)
 
 
 @contextlib.contextmanager
@@ -39,7 +68,7 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         yield tmp
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
-        os.replace(tmp, target)
+        _replace(tmp, target)
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)

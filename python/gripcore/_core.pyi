@@ -183,7 +183,9 @@ class Controller:
     """One control tick from Python: the core's ``SampledController`` with ``dt`` taken
     from ``t`` (deferred forward Euler; a first update integrates nothing; ``t`` must
     increase; a gap beyond ``max_gap`` control periods is refused). Any bad input raises
-    ``ValueError`` naming the argument and changes nothing. Pickles."""
+    ``ValueError`` naming the argument and changes nothing; so do readings too large for
+    the law: a command (or state) that would not be finite is refused, never returned.
+    ``config`` is a copy. Pickles."""
 
     def __init__(self, cfg: Any, max_gap: float | None = 10.0) -> None: ...
     def update(self, t: float, q: ArrayLike6, v: ArrayLike6, force: ArrayLike6,
@@ -246,6 +248,10 @@ class Friction:
 
     def __init__(self, cfg: Any) -> None: ...
     def __call__(self, v: ArrayLike6, z: ArrayLike6) -> tuple[Vec6, Vec6]: ...
+    def apply(self, v: ArrayLike6, z: Vec6, dt: float, out: Vec6) -> None:
+        """``out = -F(v, z)``; ``z += dt z'`` in place. ``z`` and ``out`` writeable float64
+        arrays of 6, ``dt`` positive and finite, ``v`` and ``z`` finite: else a
+        ``ValueError`` naming the argument, and nothing written."""
 
 def simulate_plant(cfg: dict[str, Any], plant: Any, reset_arg: Any) -> SimOutput:
     """gripcore's sampled loop over a Python plant (``reset(reset_arg)``, then

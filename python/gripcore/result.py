@@ -20,6 +20,7 @@ from ._atomic import atomic_file
 from ._axes import AXES, N_AXES, axis_index
 from .config import Config
 from .result_file import FORMAT_VERSION as _FORMAT_VERSION
+from .errors import ResultFileError
 from .result_file import read_result_file, result_path
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -391,4 +392,7 @@ def load(path: str | os.PathLike[str]) -> Result:
             file is ever unpickled.
     """
     data, config = read_result_file(path)
-    return Result(data, config)
+    try:
+        return Result(data, config)
+    except (ValueError, TypeError, OverflowError, KeyError) as e:  # what the checks missed
+        raise ResultFileError(Path(path), str(e) or type(e).__name__) from None

@@ -65,14 +65,31 @@ def _json(npz: Any, key: str, kind: type, default: Any) -> Any:
     return value
 
 
+UNKNOWN_KEYS: tuple[str, ...] = ("z", "f_true")
+"""The arrays that are NaN where the plant did not say (a plant without ``internals()``:
+its bristle state ``z`` and so ``f(h)``): NaN is read back there, infinities never."""
+
+
 def _array(npz: Any, key: str) -> np.ndarray:
     arr = npz[key]
     if arr.dtype.kind not in "fiu":
         raise ValueError(f"array {key!r} has dtype {arr.dtype}, expected real numbers")
     arr = np.asarray(arr, dtype=np.float64).copy()
-    if not np.all(np.isfinite(arr)):
+    ok = np.isfinite(arr) | np.isnan(arr) if key in UNKNOWN_KEYS else np.isfinite(arr)
+    if not np.all(ok):
         raise ValueError(f"array {key!r} holds NaN or infinite values")
     return arr
+
+
+def _number(x: Any) -> bool:
+    """A JSON number that is a float64 (an int beyond float64's range is not)."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        return isinstance(x, bool)
+    try:
+        float(x)
+    except OverflowError:
+        return False
+    return True
 
 
 def _read(npz: Any) -> tuple[dict[str, Any], Config]:
@@ -98,14 +115,20 @@ def _read(npz: Any) -> tuple[dict[str, Any], Config]:
     data["metrics"] = _json(npz, "metrics", dict, {})
     for k, m in data["metrics"].items():
         vals = np.asarray(m, dtype=object).reshape(-1)
-        if not all(isinstance(x, (int, float, bool)) for x in vals):
-            raise ValueError(f"metric {k!r} is not a number or a list of numbers")
+        if not all(_number(x) for x in vals):
+            raise ValueError(f"metric {k!r} is not a number or a list of numbers (within "
+                             "float64's range)")
     div = _json(npz, "divergence", dict, None)
     if div is not None:
         if not {"t", "axis", "quantity"} <= set(div):
             raise ValueError("member 'divergence' lacks t, axis or quantity")
         if not (isinstance(div["axis"], int) and 0 <= div["axis"] < N_AXES):
             raise ValueError(f"divergence axis {div['axis']!r} is not an axis index 0..5")
+        t_div = div["t"]
+        if isinstance(t_div, bool) or not _number(t_div) or not np.isfinite(float(t_div)):
+            raise ValueError(f"divergence t {t_div!r} is not a finite time")
+        if not isinstance(div["quantity"], str) or not isinstance(div.get("message", ""), str):
+            raise ValueError("member 'divergence' has a quantity or message that is not text")
     data["divergence"] = div
     warns = _json(npz, "warnings", list, [])
     if not all(isinstance(w, str) for w in warns):

@@ -30,7 +30,8 @@ brackets and quotes (``--grid contact.ks=300,[100,200,300,300,300,300]``). Exit 
 success (a sweep succeeds even when some of its runs diverged: they are rows; a reader
 that closes the pipe early, as ``| head``, is not an error either), 1 the run failed
 (diverged, plotting unavailable), 2 bad usage, configuration or file (one ``error:`` line,
-never a traceback), 130 interrupted (a sweep's finished rows are kept in ``--out``).
+never a traceback), 130 interrupted (a sweep's finished rows are kept in ``--out``), 143 a
+sweep terminated by SIGTERM (its finished rows kept as on Ctrl-C).
 
 One module per subcommand (:mod:`~gripcore.cli.run`, :mod:`~gripcore.cli.presets` for
 ``presets`` and ``config``, :mod:`~gripcore.cli.sweep`, :mod:`~gripcore.cli.reproduce`,
@@ -75,7 +76,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    out, err = sys.stdout, sys.stderr
+    # A closed stderr (`2>&-`) drops the notes, never sends them to stdout; a closed
+    # stdout is refused before any work.
+    err = sys.stderr if sys.stderr is not None else open(os.devnull, "w", encoding="utf-8")
+    out = sys.stdout
+    if out is None:
+        print("error: standard output is closed: nothing could be printed", file=err)
+        return 2
     try:
         if argv and argv[0] == "reproduce":
             return reproduce.command(argv[1:])
@@ -89,6 +96,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         code = int(args.func(args, out, err))
         out.flush()  # a closed pipe shows here, not in Python's flush at exit
         return code
+    except KeyboardInterrupt:
+        # Ctrl-C (a sweep reports its kept rows itself): a line, no traceback.
+        print("interrupted", file=err)
+        return 130
     except BrokenPipeError:
         # The reader went away (`gripcore presets | head -1`): not an error of ours.
         # Point stdout at /dev/null so that Python's own flush at exit does not fail too.

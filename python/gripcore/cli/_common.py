@@ -98,6 +98,8 @@ def parse_grid(item: str) -> tuple[str, list[Any]]:
 def read_source(source: str) -> Config:
     """A preset (by name), a TOML file, or ``-``: a TOML config read from stdin."""
     if source == "-":
+        if sys.stdin is None or sys.stdin.closed:
+            raise UsageError("- reads a TOML config from standard input, which is closed")
         try:
             return Config.from_toml_str(sys.stdin.read())
         except ConfigError as e:

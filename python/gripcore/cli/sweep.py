@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures
+import contextlib
 import shutil
+import signal
+import threading
 import warnings
-from typing import Any, Sequence, TextIO
+from typing import Any, Iterator, Sequence, TextIO
 
 from .._axes import AXES
 from ..config import Config
@@ -71,6 +74,28 @@ def add_parser(sub: Any) -> None:
     add_output_arguments(p, "the results (table: one line per grid point; json and csv: "
                          "every run)")
     p.set_defaults(func=command)
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived during a sweep: it stops as on Ctrl-C, keeping its finished rows."""
+
+
+@contextlib.contextmanager
+def terminated_as_interrupt() -> Iterator[None]:
+    """While the block runs (in the main thread), SIGTERM raises :class:`Terminated`, so
+    that a sweep stops as on Ctrl-C and keeps every finished row in ``--out``."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum: int, frame: Any) -> None:
+        raise Terminated("terminated (SIGTERM)")
+
+    old = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 def metric_names(cfg: Config) -> tuple[list[str], list[str]]:
@@ -171,18 +196,18 @@ def command(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.processes:
         executor = concurrent.futures.ProcessPoolExecutor(args.processes)
     try:
-        with warnings.catch_warnings(record=True) as caught:
+        with warnings.catch_warnings(record=True) as caught, terminated_as_interrupt():
             warnings.simplefilter("always")
             sw = sweep(cfg, grid, runs=args.runs, seed=args.seed, executor=executor,
                        progress=progress, threads=args.threads, out=args.out)
     except ImportError as e:  # pandas missing
         print(f"error: {e}", file=err)
         return 1
-    except KeyboardInterrupt as e:
+    except (KeyboardInterrupt, Terminated) as e:
         done = getattr(e, "sweep_result", None)
         kept = f"; {len(done)} finished rows kept in {args.out}" if done is not None and args.out else ""
-        print(f"interrupted{kept}", file=err)
-        return 130
+        print(f"{'terminated' if isinstance(e, Terminated) else 'interrupted'}{kept}", file=err)
+        return 143 if isinstance(e, Terminated) else 130
     finally:
         if executor is not None:
             executor.shutdown()

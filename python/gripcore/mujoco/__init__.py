@@ -33,7 +33,7 @@ import numpy as np
 from .._sources import ConfigLike, coerce_config
 from ..result import Result
 from ..simulate import simulate as _simulate
-from ._model import CONTACTS, TIP_RADIUS, axes_of, model
+from ._model import CONTACTS, TIP_RADIUS, axes_of, check_timestep, model
 from ._plant import SUPPORTED, MujocoPlant, import_mujoco
 
 __all__ = [
@@ -93,7 +93,7 @@ def compare(
     logging every sample, and measure how far they are apart."""
     cfg = coerce_config(cfg)
     period = 1.0 / cfg.sim.control_rate
-    h = period if timestep is None else timestep
+    h = period if timestep is None else check_timestep(timestep, period)
     if integrator == "RK4":
         changes: dict[str, Any] = {"sim.mode": "sampled", "sim.log_every": 1}
     else:

@@ -70,6 +70,30 @@ def object_radius(points: np.ndarray, angles: Sequence[float], radius: float = S
     return float(np.mean(r))
 
 
+MAX_STEPS_PER_PERIOD = 100_000
+"""The most MuJoCo steps a control period may take (a smaller ``timestep`` is refused)."""
+
+
+def check_timestep(timestep: Any, period: float) -> float:
+    """MuJoCo's step checked: a positive, finite number of seconds, no longer than the
+    control period and no shorter than :data:`MAX_STEPS_PER_PERIOD` of one (a ValueError
+    naming ``timestep`` and the rule)."""
+    try:
+        h = float(timestep)
+    except (TypeError, ValueError):
+        raise ValueError(f"timestep must be a number of seconds, got {timestep!r}") from None
+    if not (math.isfinite(h) and h > 0.0):
+        raise ValueError(f"timestep must be a positive, finite number of seconds, got {timestep!r}")
+    if h > period * (1 + 1e-12):
+        raise ValueError(f"timestep must be at most the control period, {period:g} s, got {h:g}")
+    if period / h > MAX_STEPS_PER_PERIOD:
+        raise ValueError(
+            f"timestep {h:g} s is too short: it would take {period / h:.3g} MuJoCo steps per "
+            f"control period of {period:g} s, more than {MAX_STEPS_PER_PERIOD:,}"
+        )
+    return h
+
+
 def model(
     cfg: ConfigLike,
     contact: str = "limit",
@@ -87,7 +111,8 @@ def model(
         raise ValueError(f"integrator must be RK4, Euler, implicit or implicitfast, got {integrator!r}")
     cfg = coerce_config(cfg)
     core = cfg.to_core()
-    h = timestep if timestep is not None else 1.0 / float(core["sim"]["control_rate"])
+    period = 1.0 / float(core["sim"]["control_rate"])
+    h = period if timestep is None else check_timestep(timestep, period)
     mass = np.asarray(Plant(cfg).mass)
     m = np.broadcast_to(np.asarray(core["gripper"]["m"], dtype=float), (6,))
     ks = np.broadcast_to(np.asarray(core["contact"]["ks"], dtype=float), (6,))

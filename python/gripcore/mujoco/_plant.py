@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from typing import Any
 
 import numpy as np
@@ -129,26 +131,39 @@ class MujocoPlant:
         f, _ = self.friction(self._v, self.z)
         return self.z.copy(), f
 
-    def _steps(self, dt: float) -> int:
-        """MuJoCo steps in ``dt`` s (a whole number, else ValueError)."""
-        n = self._n.get(dt)
-        if n is None:
+    def _steps(self, dt: float) -> tuple[int, float]:
+        """MuJoCo steps in ``dt`` s and their length: whole steps of :attr:`timestep`, or
+        for a period that is not a whole number of them (the run's last, shorter one when
+        ``t_end`` is not a whole number of periods) as many steps as cover it, shortened
+        to fit ``dt`` exactly."""
+        got = self._n.get(dt)
+        if got is None:
             h = self._h
+            if not (math.isfinite(dt) and dt > 0.0):
+                raise ValueError(f"dt must be a positive, finite step in s, got {dt}")
             n = int(round(dt / h))
             if n < 1 or abs(n * h - dt) > 1e-9 * dt:
-                raise ValueError(f"dt = {dt} s is not a whole number of MuJoCo steps of {h} s")
-            self._n[dt] = n
-        return n
+                n = max(1, math.ceil(dt / h))
+                got = (n, dt / n)
+            else:
+                got = (n, h)
+            self._n[dt] = got
+        return got
 
     def step(self, tau: Any, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hold ``tau`` (N) for ``dt`` s; the sensors after."""
-        n = self._steps(dt)
-        m, d, h, mj_step, apply = self.model, self.data, self._h, self._mj_step, self._apply
+        n, h = self._steps(dt)
+        m, d, mj_step, apply = self.model, self.data, self._mj_step, self._apply
         self._ctrl[:] = tau
         v, applied, z = self._v, self._applied, self.z
-        for _ in range(n):
-            apply(v, z, h, applied)  # qfrc_applied = -F(v, z); z += h z'
-            mj_step(m, d)
+        if h != self._h:
+            m.opt.timestep = h
+        try:
+            for _ in range(n):
+                apply(v, z, h, applied)  # qfrc_applied = -F(v, z); z += h z'
+                mj_step(m, d)
+        finally:
+            m.opt.timestep = self._h
         self._mj_forward(m, d)
         return self.read()
 

@@ -13,7 +13,6 @@ import os
 import sys
 import threading
 import time
-import warnings
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Optional, Sequence
@@ -21,7 +20,7 @@ from typing import Any, Callable, Iterable, Optional, Sequence
 from ..config import Config
 from ..errors import SimulationDiverged
 from ..result import Result
-from ..simulate import simulate
+from ..simulate import run_many
 
 __all__ = ["Job", "Outcome", "cost", "run_jobs"]
 
@@ -87,8 +86,20 @@ class _Bar:
             self.bar.close()
 
 
+def quiet_simulate(cfg: Config) -> Result:
+    """:func:`~gripcore.simulate` without raising its warnings (they stay on the Result's
+    ``.warnings``) and without touching the process's warning filters, which are shared
+    by every thread: a divergence is still a :class:`SimulationDiverged`."""
+    res = run_many([cfg], threads=1)[0]
+    if res.divergence is not None:
+        d = res.divergence
+        raise SimulationDiverged(d["t"], d["axis"], d["quantity"], result=res,
+                                 message=d.get("message"))
+    return res
+
+
 def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool = True,
-             desc: str = "reproduce", run: Callable[[Config], Result] = simulate,
+             desc: str = "reproduce", run: Callable[[Config], Result] = quiet_simulate,
              early: Sequence[str] = (), on_early: Optional[Callable[[dict[str, Outcome]], None]] = None,
              ) -> dict[str, Outcome]:
     """Run ``jobs`` on ``threads`` workers (default: every core); ``name -> Outcome``.
@@ -127,21 +138,20 @@ def run_jobs(jobs: Sequence[Job], threads: Optional[int] = None, progress: bool 
 
     out: dict[str, Outcome] = {}
     workers = threads or os.cpu_count() or 1
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # the core's warnings stay on each Result
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(one, g) for g in unique]
-            called = on_early is None
-            try:
-                for f in as_completed(futures):
-                    group, res, div, seconds = f.result()
-                    for j in group:
-                        out[j.name] = Outcome(j, res, div, seconds if j is group[0] else 0.0)
-                    if not called and first <= set(out):
-                        called = True
-                        on_early(dict(out))  # type: ignore[misc]
-            finally:
-                bar.close()
+    # The core's warnings stay on each Result (run quietly: no global warning filter).
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(one, g) for g in unique]
+        called = on_early is None
+        try:
+            for f in as_completed(futures):
+                group, res, div, seconds = f.result()
+                for j in group:
+                    out[j.name] = Outcome(j, res, div, seconds if j is group[0] else 0.0)
+                if not called and first <= set(out):
+                    called = True
+                    on_early(dict(out))  # type: ignore[misc]
+        finally:
+            bar.close()
     if on_early is not None and not called:
         on_early(dict(out))
     return out

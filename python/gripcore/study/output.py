@@ -22,12 +22,13 @@ the others run.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .._atomic import atomic_path, check_writable
+from .._atomic import _replace, _temporary, atomic_path, check_writable
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -72,20 +73,56 @@ def write_table(df: pandas.DataFrame, path: str | os.PathLike[str], **kwargs: An
 
 
 class RowWriter:
-    """Streams a sweep's finished rows to ``path`` (see the module)."""
+    """Streams a sweep's finished rows to ``path`` (see the module), its fingerprint
+    (:mod:`gripcore.study.resume`) next to it.
 
-    def __init__(self, path: str | os.PathLike[str]) -> None:
+    ``kept``: the rows a resume keeps. A new sweep first removes the old fingerprint and
+    rows, then writes its own fingerprint; a resume keeps the fingerprint and rewrites the
+    kept rows into a new file renamed over the old one (never truncating it in place: a
+    write that fails half-way leaves the old rows as they were)."""
+
+    def __init__(self, path: str | os.PathLike[str], fingerprint: dict | None = None,
+                 kept: pandas.DataFrame | None = None) -> None:
+        from .resume import fingerprint_path, write_fingerprint
+
         self.path = check_out(path)
         self.kind = _kind(self.path)
         self.columns: list[str] | None = None
         self.frames: list[pandas.DataFrame] = []
         self.written = 0.0
         self._file: Any = None
+        if kept is not None and len(kept):
+            self._start(kept)
+        elif fingerprint is not None:
+            for old in (fingerprint_path(self.path), self.path):
+                with contextlib.suppress(FileNotFoundError):
+                    old.unlink()
+            write_fingerprint(self.path, fingerprint)
+
+    def _start(self, kept: pandas.DataFrame) -> None:
+        """A resume's rows: the kept ones, in a new file that replaces the old at once."""
+        if self.kind != "csv":
+            self.frames.append(kept)
+            return
+        self.columns = list(kept.columns)
+        tmp, fd = _temporary(self.path)
+        f = os.fdopen(fd, "w", newline="", encoding="utf-8")
+        try:
+            kept.to_csv(f, index=False)
+            f.flush()
+            os.fsync(f.fileno())
+            _replace(tmp, self.path)
+        except BaseException:
+            f.close()
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
+        self._file = f
 
     def add(self, rows: pandas.DataFrame) -> None:
         """Rows that just finished."""
         if self.kind == "csv":
-            if self._file is None:
+            if self._file is None and self.columns is None:
                 self.columns = list(rows.columns)
                 self._file = open(self.path, "w", newline="", encoding="utf-8")
                 rows.to_csv(self._file, index=False)

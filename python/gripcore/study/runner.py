@@ -14,6 +14,7 @@ from .executors import resolve_executor, run_all
 from .frames import field_shapes, frame, pandas_module
 from .grid import build_points, draw_seeds, grid_values, listed
 from .output import RowWriter
+from .resume import fingerprint, read_done
 from .result import SweepResult
 
 __all__ = ["sweep"]
@@ -71,9 +72,12 @@ def sweep(
             (:mod:`gripcore.study.output`): checked before the first run, kept with every
             finished row if the sweep is interrupted or fails, and replaced by the whole
             table, in order, when it ends.
-        resume: with ``out``, keep the rows already in that file (same ``point``, ``run``
-            and ``seed``: give the same ``seed`` as the first time) and run only the
-            others. The returned rows are the file's and the new ones, in order.
+        resume: with ``out``, keep the rows already in that file and run only the
+            others; the returned rows are the file's and the new ones, in order. The
+            file must be this sweep's: its fingerprint (``out`` + ``.sweep.json``, every
+            field of every point, the runs and the seeds: give the same ``seed`` as the
+            first time) must match, else a ``ValueError`` names what changed
+            (:mod:`gripcore.study.resume`).
 
     Returns:
         a :class:`SweepResult`.
@@ -85,9 +89,9 @@ def sweep(
             logs would not fit in the memory available, raised before any run starts.
         OSError: ``out`` cannot be written (checked before any run).
 
-    An interruption (``KeyboardInterrupt``) or an error during the runs propagates with
-    the rows finished so far as a :class:`SweepResult` in its ``sweep_result``
-    attribute (and in ``out``).
+    An interruption (``KeyboardInterrupt``) or an error during the runs (an ``OSError``
+    writing ``out`` among them) propagates with the rows finished so far as a
+    :class:`SweepResult` in its ``sweep_result`` attribute (and in ``out``).
     """
     pandas_module()
     grid = listed(grid)
@@ -99,6 +103,7 @@ def sweep(
         if isinstance(runs, bool) or not isinstance(runs, (int, np.integer)) or runs < 1:
             raise ValueError(f"runs must be a positive integer or None, got {runs!r}")
         runs = int(runs)
+        check_rows(len(points), runs)
         if "sim.seed" in fields:
             if grid is not None and "sim.seed" in grid:
                 raise ValueError("the grid sets sim.seed, which runs= draws: drop one of them")
@@ -118,8 +123,9 @@ def sweep(
         raise ValueError("resume=True cannot keep_results: the file holds only the rows")
     pool = resolve_executor(executor)
     check_memory(points, runs or 1, keep_results, batch_size, threads, pool is not None)
-    writer = RowWriter(out) if out is not None else None
-    kept = read_done(out, fields, runs, seeds) if resume and out is not None else None
+    fp = fingerprint(points, runs, seeds) if out is not None else None
+    kept = read_done(out, runs, fp) if resume and out is not None else None
+    writer = RowWriter(out, fp, kept) if out is not None else None
     rows = [i for i in range(len(todo)) if kept is None or i not in kept.index]
     records: list[dict[str, Any] | None] = [None] * len(rows)
 
@@ -132,8 +138,6 @@ def sweep(
         if writer is not None:
             writer.add(part(recs, rows[s : s + len(recs)]))
 
-    if writer is not None and kept is not None and len(kept):
-        writer.add(kept.reset_index(drop=True))
     try:
         done = run_all(
             [todo[i] for i in rows], pool, keep_results, threads, batch_size, progress,
@@ -146,14 +150,23 @@ def sweep(
             part(finished, idx), finished, points, fields, runs, entropy, kept, keep_results, axes
         )
         if writer is not None:
-            writer.abort()
+            try:
+                writer.abort()
+            except Exception as again:  # the disk still full: the first error is the one
+                note = getattr(e, "add_note", None)
+                if note is not None:
+                    note(f"keeping the finished rows in {out} failed too: {again}")
         raise
     df = part(done, rows)
     sw = _result(df, done, points, fields, runs, entropy, kept, keep_results, axes)
     for w in sw.warnings:
         warnings.warn(w, GripcoreWarning, stacklevel=2)
     if writer is not None:
-        writer.finish(sw.metrics)
+        try:
+            writer.finish(sw.metrics)
+        except BaseException as e:  # every run done, the file not rewritten: the rows
+            e.sweep_result = sw  # type: ignore[attr-defined]
+            raise
     return sw
 
 
@@ -190,6 +203,23 @@ def _result(
     )
 
 
+ROW_BYTES = 8_000
+"""Memory a sweep's row holds while it runs, about (its point's config, seed, record and
+row in the table), bytes: :func:`check_rows` bounds ``points * runs`` with it."""
+
+
+def check_rows(n_points: int, runs: int) -> None:
+    """``runs`` per point against the memory available, before anything is allocated."""
+    available = _core.available_memory()
+    need = float(n_points) * runs * ROW_BYTES
+    if available is not None and need > available:
+        raise ValueError(
+            f"runs={runs} is too many: {n_points} point{'s' if n_points != 1 else ''} x {runs} "
+            f"runs would need about {need / 1e9:.3g} GB, more than the {available / 1e9:.3g} GB "
+            "of memory available; split the sweep into smaller ones"
+        )
+
+
 def check_memory(
     points: Sequence[Any],
     runs: int,
@@ -223,31 +253,3 @@ def check_memory(
             raise config_error(
                 f"sweep point {i}: sim.log_every {rule}", one_error("sim.log_every", rule)
             )
-
-
-def read_done(out: Any, fields: Sequence[str], runs: int | None, seeds: Any) -> Any:
-    """The rows already in ``out`` (a missing file: none), indexed by their sweep row;
-    rows of another sweep (other seeds) are an error."""
-    from pathlib import Path
-
-    pd = pandas_module()
-    p = Path(out)
-    if not p.exists():
-        return None
-    # Read floats back exactly (pandas before 3 parses CSV floats to within an ulp).
-    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
-    df = pd.read_csv(p, **exact) if p.suffix.lower() == ".csv" else pd.read_parquet(p)
-    per = 1 if runs is None else runs
-    for col in ("point", "run", "seed"):
-        if col not in df.columns:
-            raise ValueError(f"{p}: not a sweep's rows (no {col!r} column): cannot resume from it")
-    df = df.drop_duplicates(["point", "run"], keep="last")
-    row = df["point"].to_numpy(dtype=np.int64) * per + df["run"].to_numpy(dtype=np.int64)
-    if seeds is not None:
-        want = np.array([seeds[int(r) % per] for r in df["run"]], dtype=np.uint64)
-        if not np.array_equal(df["seed"].to_numpy(dtype=np.uint64), want):
-            raise ValueError(
-                f"{p}: its rows have other seeds than this sweep's: give the same seed= "
-                "as the sweep that wrote it"
-            )
-    return df.set_index(pd.Index(row))

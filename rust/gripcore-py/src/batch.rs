@@ -121,10 +121,16 @@ impl PyControllerBatch {
             all.push(x);
         }
         check_out(out, n, true)?;
+        // Every update on a copy, kept only when all are accepted: a refused command
+        // (not finite) leaves every controller as it was.
+        let mut next = self.ticks.clone();
         let mut cmds = Vec::with_capacity(n);
-        for (tick, x) in self.ticks.iter_mut().zip(&all) {
-            cmds.push(tick.apply(x)?);
+        for (i, (tick, x)) in next.iter_mut().zip(&all).enumerate() {
+            cmds.push(tick.apply(x).map_err(|e| {
+                PyValueError::new_err(format!("controller {i}: {}", e.value(t.py())))
+            })?);
         }
+        self.ticks = next;
         if let Some(o) = out.filter(|o| !o.is_none()) {
             write_out(o, &cmds, true)?;
         }
@@ -178,10 +184,13 @@ impl PyControllerBatch {
         setpoint_dict(py, &s, true)
     }
 
-    /// The configs (the core's dicts).
+    /// The configs (the core's dicts): copies.
     #[getter]
-    fn configs<'py>(&self, py: Python<'py>) -> Vec<Bound<'py, PyAny>> {
-        self.configs.iter().map(|c| c.bind(py).clone()).collect()
+    fn configs<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        self.configs
+            .iter()
+            .map(|c| crate::controller::deep_copy(c.bind(py)))
+            .collect()
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {

@@ -120,16 +120,6 @@ pub(crate) fn check_out(out: Option<&Bound<'_, PyAny>>, n: usize, batch: bool) -
     let Some(out) = out.filter(|o| !o.is_none()) else {
         return Ok(());
     };
-    let fake = vec![
-        CoreCommand::from_parts(
-            Vector6::zeros(),
-            Vector6::zeros(),
-            Vector6::zeros(),
-            Vector6::zeros(),
-            Vector6::zeros()
-        );
-        n
-    ];
     // Probe shape, dtype and writeability without writing: a read-write borrow suffices.
     let ok = if batch {
         out.cast::<PyArray2<f64>>().ok().is_some_and(|a| {
@@ -143,7 +133,15 @@ pub(crate) fn check_out(out: Option<&Bound<'_, PyAny>>, n: usize, batch: bool) -
     if ok {
         Ok(())
     } else {
-        write_out(out, &fake, batch).and(Err(PyValueError::new_err("out is not writeable")))
+        // The same error as a failed write, without writing anything.
+        let shape = if batch {
+            format!("({n}, 6)")
+        } else {
+            "(6,)".into()
+        };
+        Err(PyValueError::new_err(format!(
+            "out must be a writeable, C-contiguous float64 array of shape {shape}"
+        )))
     }
 }
 

@@ -15,6 +15,11 @@ use crate::arrays::time;
 use crate::command::{check_out, setpoint_dict, write_out, PyCommand};
 use crate::tick::{core_dict, inputs, kind_name, max_gap_of, params_of, z_source_name, Tick};
 
+/// A deep copy of a config dict (what the getters give: the controller keeps its own).
+pub(crate) fn deep_copy<'py>(d: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    d.py().import("copy")?.call_method1("deepcopy", (d,))
+}
+
 /// One control tick from Python: the core's `SampledController` with `dt` taken from `t`.
 #[pyclass(module = "gripcore._core", name = "Controller")]
 pub struct PyController {
@@ -113,10 +118,10 @@ impl PyController {
         self.tick.last_t()
     }
 
-    /// The config (the core's dict).
+    /// The config (the core's dict): a copy, so that editing it changes nothing here.
     #[getter]
-    fn config<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.config.bind(py).clone()
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        deep_copy(self.config.bind(py))
     }
 
     /// The largest gap between updates integrated, in control periods (`None`: any).

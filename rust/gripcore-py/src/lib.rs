@@ -15,7 +15,7 @@ mod plant;
 mod schema;
 mod tick;
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 use gripcore::error::ConfigErrors;
@@ -75,12 +75,36 @@ fn park_forever() -> ! {
     }
 }
 
-/// Marks the interpreter as exiting (registered with `atexit` when the module loads).
+/// Runs over a Python plant (`simulate_plant`) under way in threads, which hold the GIL
+/// and call Python: the `atexit` hook waits for them to stop (they stop at their next
+/// period once [`EXITING`] is set) before the interpreter finalizes, so that none is
+/// inside Rust when a daemon thread is ended.
+pub(crate) static PLANT_RUNS: AtomicUsize = AtomicUsize::new(0);
+
+/// The longest the `atexit` hook waits for the plant runs to stop, s.
+const PLANT_RUNS_WAIT: f64 = 10.0;
+
+/// Whether a run in this thread must stop because the interpreter is shutting down (a
+/// run started by an `atexit` hook, in the shutting-down thread, goes on).
+pub(crate) fn exiting() -> bool {
+    EXITING.load(Ordering::Acquire) && EXIT_THREAD.get() != Some(&std::thread::current().id())
+}
+
+/// Marks the interpreter as exiting (registered with `atexit` when the module loads),
+/// then waits, without the GIL, for the runs over Python plants in other threads to stop.
 #[pyfunction]
-fn _at_exit() {
+fn _at_exit(py: Python<'_>) {
     // Set once: the first shutdown is the only one (a second value is ignored).
     let _ = EXIT_THREAD.set(std::thread::current().id());
     EXITING.store(true, Ordering::Release);
+    py.detach(|| {
+        let start = std::time::Instant::now();
+        while PLANT_RUNS.load(Ordering::Acquire) > 0
+            && start.elapsed().as_secs_f64() < PLANT_RUNS_WAIT
+        {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+    });
 }
 
 /// A validated run: parameters, the warnings they deserve, and the size of its log.

@@ -10,10 +10,11 @@ use gripcore::plant::{Internals, Plant, Reading, Simulated};
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, PlantLoop};
 use gripcore::{Params, Vector6};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use std::sync::atomic::Ordering;
 
 use crate::arrays::{vec6, vec6_any};
 use crate::tick::{core_dict, params_of};
@@ -152,43 +153,86 @@ impl PyFriction {
 
     /// For a plant that integrates the rest itself: write the generalized force the
     /// friction applies, `-F` (N), at velocity `v` and bristle state `z` into `out`, and
-    /// advance `z` in place by one Euler step of `dt` s. Both float64 arrays of 6.
+    /// advance `z` in place by one Euler step of `dt` s. Both float64 arrays of 6. Every
+    /// argument is checked first (`dt` positive and finite, `v` and `z` finite, the new
+    /// `z` finite): an error, naming the argument, writes nothing.
     fn apply(
         &self,
         v: &Bound<'_, PyAny>,
-        z: &Bound<'_, PyArray1<f64>>,
+        z: &Bound<'_, PyAny>,
         dt: f64,
-        out: &Bound<'_, PyArray1<f64>>,
+        out: &Bound<'_, PyAny>,
     ) -> PyResult<()> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "dt must be a positive, finite step in s, got {dt}"
+            )));
+        }
         let v = vec6(v, "v")?;
-        let mut zw = z
-            .try_readwrite()
-            .map_err(|_| PyValueError::new_err("z must be a writeable float64 array of 6"))?;
-        let zs = zw
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("z must be a contiguous float64 array of 6"))?;
-        if zs.len() != gripcore::AXES {
-            return Err(PyValueError::new_err("z must be a float64 array of 6"));
-        }
+        let z = writeable6(z, "z")?;
+        let out = writeable6(out, "out")?;
+        let mut zw = z.try_readwrite().map_err(|_| not_writeable("z", &z))?;
+        let zs = zw.as_slice_mut().map_err(|_| not_writeable("z", &z))?;
         let zv = Vector6::from_column_slice(zs);
-        let (f, z_dot) = self.friction.eval(&v, &zv);
-        let mut ow = out
-            .try_readwrite()
-            .map_err(|_| PyValueError::new_err("out must be a writeable float64 array of 6"))?;
-        let os = ow
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("out must be a contiguous float64 array of 6"))?;
-        if os.len() != gripcore::AXES {
-            return Err(PyValueError::new_err("out must be a float64 array of 6"));
+        if let Some(i) = zv.iter().position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "z must be finite: z[{i}] is {}",
+                zv[i]
+            )));
         }
+        let (f, z_dot) = self.friction.eval(&v, &zv);
+        let next = zv + z_dot * dt;
+        if let Some(i) = next.iter().chain(f.iter()).position(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "the step would make z or the friction force not finite (entry {}): \
+                 dt = {dt} is too long for v and z",
+                i % gripcore::AXES
+            )));
+        }
+        zs.copy_from_slice(next.as_slice());
+        drop(zw);
+        let mut ow = out.try_readwrite().map_err(|_| not_writeable("out", &out))?;
+        let os = ow.as_slice_mut().map_err(|_| not_writeable("out", &out))?;
         for (o, x) in os.iter_mut().zip(f.iter()) {
             *o = -x;
         }
-        for (zi, d) in zs.iter_mut().zip(z_dot.iter()) {
-            *zi += dt * d;
-        }
         Ok(())
     }
+}
+
+fn not_writeable(name: &str, _a: &Bound<'_, PyArray1<f64>>) -> PyErr {
+    PyValueError::new_err(format!(
+        "{name} must be a writeable, contiguous float64 array of 6 (it is not writeable)"
+    ))
+}
+
+/// `obj` as a writeable, contiguous float64 array of 6, or an error that names it and
+/// says what it is instead.
+fn writeable6<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let what = || -> String {
+        let dtype = obj
+            .getattr("dtype")
+            .map_or_else(|_| obj.get_type().to_string(), |d| format!("dtype {d}"));
+        let shape = obj
+            .getattr("shape")
+            .map_or_else(|_| String::new(), |s| format!(", shape {s}"));
+        format!("{dtype}{shape}")
+    };
+    let a = obj.cast::<PyArray1<f64>>().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name} must be a writeable, contiguous float64 array of 6, got {}",
+            what()
+        ))
+    })?;
+    let writeable = a.try_readwrite().is_ok();
+    if a.len() != gripcore::AXES || !a.is_c_contiguous() || !writeable {
+        return Err(PyValueError::new_err(format!(
+            "{name} must be a writeable, contiguous float64 array of 6, got {}{}",
+            what(),
+            if writeable { "" } else { " (read-only)" }
+        )));
+    }
+    Ok(a.clone())
 }
 
 /// A Python object behind the core's `Plant` trait. The trait cannot fail: a Python error
@@ -295,6 +339,9 @@ impl<'py, K: FnMut() -> bool> WithController for Work<'_, 'py, K> {
     }
 }
 
+/// Control periods between two releases of the GIL in a run over a plant.
+const YIELD_EVERY: u32 = 64;
+
 /// gripcore's sampled loop (reference, controller, metrics, divergence checks) over a
 /// Python plant: `plant.reset(reset_arg)`, then every control period `plant.step(tau,
 /// period)`. The run's dict, as `simulate` gives it.
@@ -351,19 +398,36 @@ pub fn simulate_plant<'py>(
         error: None,
     };
     let mut interrupt: Option<PyErr> = None;
+    let mut periods: u32 = 0;
     let work = Work {
         params: &params,
         plant: external,
         log: &mut log,
-        keep_going: || match py.check_signals() {
-            Ok(()) => true,
-            Err(e) => {
-                interrupt = Some(e);
-                false
+        keep_going: || {
+            // The GIL is held for the run: let the other threads in now and then (the
+            // interpreter's shutdown among them), and stop once it has begun.
+            periods = periods.wrapping_add(1);
+            if periods % YIELD_EVERY == 0 && !crate::exiting() {
+                py.detach(|| ());
+            }
+            if crate::exiting() {
+                interrupt = Some(pyo3::exceptions::PySystemExit::new_err(
+                    "the interpreter is exiting: the run over the plant stopped",
+                ));
+                return false;
+            }
+            match py.check_signals() {
+                Ok(()) => true,
+                Err(e) => {
+                    interrupt = Some(e);
+                    false
+                }
             }
         },
     };
+    crate::PLANT_RUNS.fetch_add(1, Ordering::AcqRel);
     let (outcome, error) = c.dispatch(work);
+    crate::PLANT_RUNS.fetch_sub(1, Ordering::AcqRel);
     if let Some(e) = error.or(interrupt) {
         return Err(e);
     }

@@ -122,6 +122,30 @@ pub(crate) fn clock_error(e: ClockError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// A refused non-finite command, naming the input most likely to blame: the one with
+/// the largest magnitude.
+fn unsafe_error(e: ClockError, x: &Inputs) -> PyErr {
+    let named = [
+        ("q", Some(x.m.q)),
+        ("v", Some(x.m.v)),
+        ("force", Some(x.m.lambda)),
+        ("z", x.z),
+        ("friction", x.friction),
+    ];
+    let mut worst = ("q", 0usize, 0.0f64);
+    for (name, value) in named {
+        for (i, a) in value.iter().flat_map(|v| v.iter()).enumerate() {
+            if a.abs() > worst.2.abs() {
+                worst = (name, i, *a);
+            }
+        }
+    }
+    let (name, i, a) = worst;
+    PyValueError::new_err(format!(
+        "{e}; the readings are too large for the controller: {name}[{i}] = {a:e}"
+    ))
+}
+
 pub(crate) fn z_source_name(z: ZSource) -> &'static str {
     match z {
         ZSource::True => "true",
@@ -286,7 +310,10 @@ impl Tick {
         if let Law::Critic(c) = &mut self.law {
             c.sampled.controller.params.z_source = z_source;
         }
-        each!(&mut self.law, c => c.update_at(x.t, &x.m, &truth, &s)).map_err(clock_error)
+        each!(&mut self.law, c => c.update_at(x.t, &x.m, &truth, &s)).map_err(|e| match e {
+            ClockError::Unsafe { .. } => unsafe_error(e, x),
+            e => clock_error(e),
+        })
     }
 
     pub(crate) fn reset(&mut self) {

@@ -38,6 +38,15 @@ pub enum ClockError {
         /// The largest gap accepted, s.
         limit: f64,
     },
+    /// The law's command (or its state's rate) at `t` is not finite: readings too large
+    /// for it. A controller never commands a non-finite torque.
+    Unsafe {
+        /// The time given.
+        t: f64,
+        /// The first axis whose torque is not finite (`None`: the torque is finite, the
+        /// state's rate is not).
+        axis: Option<usize>,
+    },
 }
 
 impl core::fmt::Display for ClockError {
@@ -55,6 +64,17 @@ impl core::fmt::Display for ClockError {
                  again",
                 t - last
             ),
+            ClockError::Unsafe { t, axis } => match axis {
+                Some(i) => write!(
+                    f,
+                    "the command at t = {t} is not finite (tau[{i}]): refused, the state is kept"
+                ),
+                None => write!(
+                    f,
+                    "the controller's state would stop being finite at t = {t}: refused, the \
+                     state is kept"
+                ),
+            },
         }
     }
 }
@@ -109,7 +129,8 @@ impl<C: Controller<T>, T: Real> Clocked<C, T> {
     }
 
     /// One update at time `t`: integrate the state over the gap since the last update,
-    /// then the command at `t`. An error changes nothing.
+    /// then the command at `t`. An error changes nothing: a command or a rate that is not
+    /// finite ([`ClockError::Unsafe`]) is refused with the state kept.
     #[inline]
     pub fn update_at(
         &mut self,
@@ -124,6 +145,10 @@ impl<C: Controller<T>, T: Real> Clocked<C, T> {
             None => self.sampled.state,
         };
         let (cmd, rate) = self.sampled.controller.evaluate(&state, m, truth, s);
+        if !(cmd.tau.iter().all(|x| x.is_finite()) && rate.all_finite() && state.all_finite()) {
+            let axis = cmd.tau.iter().position(|x| !x.is_finite());
+            return Err(ClockError::Unsafe { t, axis });
+        }
         self.sampled.state = state;
         self.pending = Some((t, rate));
         Ok(cmd)
@@ -230,6 +255,32 @@ mod tests {
         assert_eq!(c.sampled.state, before.sampled.state.axpy(gap, &rate));
         c.reset();
         assert_eq!(c.pending, None);
+        Ok(())
+    }
+
+    /// A finite reading too large for the law (a velocity of 1e160) is refused, never a
+    /// non-finite torque, and the state stays as it was.
+    #[test]
+    fn refuses_a_command_that_is_not_finite() -> Result<(), ClockError> {
+        let mut cfg = Config::default();
+        cfg.controller.kind = ControllerKind::Critic;
+        let params = cfg
+            .validate()
+            .map_err(|_| ClockError::NotFinite { t: 0.0 })?;
+        let mut c = Clocked::new(params.controller().critic(), 1e-3, 10.0);
+        let (m, s) = inputs(3);
+        let u = Truth::unknown();
+        c.update_at(0.0, &m, &u, &s)?;
+        let before = c;
+        let huge = Measurement {
+            v: Vec6::repeat(1e160),
+            ..m
+        };
+        let refused = c.update_at(1e-3, &huge, &u, &s);
+        assert!(matches!(refused, Err(ClockError::Unsafe { .. })), "{refused:?}");
+        assert_eq!(c, before);
+        let next = c.update_at(1e-3, &m, &u, &s)?;
+        assert!(next.tau.iter().all(|x| x.is_finite()));
         Ok(())
     }
 }

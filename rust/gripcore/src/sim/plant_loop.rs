@@ -21,7 +21,7 @@ use super::log::{Record, Sink};
 use super::params::{Params, SimParams};
 use super::reference::Reference;
 use super::run::{drive, Outcome, Stepper};
-use crate::control::sampled::SampledController;
+use crate::control::sampled::{tick, SampledController};
 use crate::control::{f_of_h, Command, Controller, Measurement, Setpoint, Truth};
 use crate::error::{Divergence, Quantity, POSITION_BOUND};
 use crate::plant::{Contact, Plant};
@@ -68,10 +68,11 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
         }
     }
 
-    /// Time of period `k`, s.
+    /// Time of period `k`, s: the closed loop's grid, `k * period`, ending at `t_end`
+    /// exactly when it is not a whole number of periods.
     #[inline]
     fn time(&self, k: u64) -> f64 {
-        k as f64 * self.sim.period
+        self.sim.time(k)
     }
 
     fn check(&self, t: f64) -> Option<Divergence> {
@@ -104,6 +105,7 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
             .weights_norm(&self.controller.state);
         let draw = self.env.draw();
         let last = k >= self.sim.steps;
+        let h = self.sim.step_length(k);
         let measurement = Measurement {
             q: reading.q + draw.position,
             v: reading.v + draw.velocity,
@@ -123,8 +125,10 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
                 .evaluate(&self.controller.state, &measurement, &truth, &setpoint)
                 .0
         } else {
-            self.controller
-                .update_with_truth(&measurement, &truth, &setpoint)
+            // The last period may be shorter (t_end not a whole number of them): the
+            // controller's Euler step is as long as the period it holds for.
+            let c = &mut self.controller;
+            tick(&c.controller, &mut c.state, h, &measurement, &truth, &setpoint)
         };
         let d = &setpoint.desired;
         let nan = Vector6::repeat(f64::NAN);
@@ -157,7 +161,7 @@ impl<C: Controller, P: Plant> PlantLoop<C, P> {
             return Step::Finished(record);
         }
         let tau = cmd.tau - self.env.tau_d(t, &draw);
-        self.plant.step(&tau, self.sim.period);
+        self.plant.step(&tau, h);
         self.taken += 1;
         match self.check(self.time(self.taken)) {
             Some(divergence) => Step::Diverged(Some(record), divergence),
@@ -237,11 +241,13 @@ mod tests {
                 cfg.controller.kind = kind;
                 cfg.controller.z_source = z;
                 cfg.sim.mode = Mode::Sampled;
-                cfg.sim.t_end = 2.0;
-                cfg.noise.force = Vector6::repeat(0.01);
-                let p = cfg.validate().unwrap();
-                let n = p.controller().dispatch(Compare(&p));
-                assert_eq!(n, p.sim().steps + 1);
+                for t_end in [2.0, 0.0125] {
+                    cfg.sim.t_end = t_end;
+                    cfg.noise.force = Vector6::repeat(0.01);
+                    let p = cfg.validate().unwrap();
+                    let n = p.controller().dispatch(Compare(&p));
+                    assert_eq!(n, p.sim().steps + 1);
+                }
             }
         }
     }
