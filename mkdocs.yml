@@ -9,6 +9,7 @@ nav:
   - Using gripcore: usage.md
   - Presets and open values: presets.md
   - The reproduction: reproduction.md
+  - Reliability: reliability.md
   - Example notebook: quickstart.ipynb
   - API reference:
       - Python: api.md

@@ -117,3 +117,23 @@ def test_a_metric_beyond_float64_is_a_result_file_error(res, tmp_path, value):
     with pytest.raises(gripcore.ResultFileError) as info:
         gripcore.load(path)
     assert str(path) in str(info.value) and name in str(info.value)
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links")
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_a_sweeps_rows_through_a_symlink_replace_its_target(tmp_path, suffix):
+    pytest.importorskip("pandas")
+    if suffix == ".parquet":
+        pytest.importorskip("pyarrow")
+    target = tmp_path / "data" / f"rows{suffix}"
+    target.parent.mkdir()
+    target.write_bytes(b"old")
+    link = tmp_path / f"latest{suffix}"
+    link.symlink_to(target)
+    base = gripcore.Config().replace_many({"controller.kind": "pd", "sim.t_end": 0.01})
+    grid = {"controller.Kv": [10.0, 20.0]}
+    sw = gripcore.sweep(base, grid, progress=False, out=link)
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    again = gripcore.sweep(base, grid, progress=False, out=link, resume=True)
+    assert len(again) == len(sw) == 2
+    assert sorted(p.name for p in target.parent.iterdir()) == [target.name]

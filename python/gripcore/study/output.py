@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .._atomic import _replace, _temporary, atomic_path, check_writable
+from .._atomic import _final, _replace, _temporary, atomic_path, check_writable
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -94,7 +94,8 @@ class RowWriter:
         if kept is not None and len(kept):
             self._start(kept)
         elif fingerprint is not None:
-            for old in (fingerprint_path(self.path), self.path):
+            # The rows' file through a link is its target (the link stays a link).
+            for old in (fingerprint_path(self.path), _final(self.path)):
                 with contextlib.suppress(FileNotFoundError):
                     old.unlink()
             write_fingerprint(self.path, fingerprint)

@@ -398,7 +398,7 @@ pub fn simulate_plant<'py>(
         error: None,
     };
     let mut interrupt: Option<PyErr> = None;
-    let mut periods: u32 = 0;
+    let mut periods: u32 = YIELD_EVERY;
     let work = Work {
         params: &params,
         plant: external,
@@ -406,9 +406,12 @@ pub fn simulate_plant<'py>(
         keep_going: || {
             // The GIL is held for the run: let the other threads in now and then (the
             // interpreter's shutdown among them), and stop once it has begun.
-            periods = periods.wrapping_add(1);
-            if periods % YIELD_EVERY == 0 && !crate::exiting() {
-                py.detach(|| ());
+            periods -= 1;
+            if periods == 0 {
+                periods = YIELD_EVERY;
+                if !crate::exiting() {
+                    py.detach(|| ());
+                }
             }
             if crate::exiting() {
                 interrupt = Some(pyo3::exceptions::PySystemExit::new_err(
