@@ -16,6 +16,11 @@ use crate::command::{check_out, setpoint_dict, write_out, PyCommand};
 use crate::tick::{core_dict, inputs, max_gap_of, params_of, Tick};
 use gripcore::config::schema::Word;
 
+/// A deep copy of a config dict (what the getters give: the controller keeps its own).
+pub(crate) fn deep_copy<'py>(d: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    d.py().import("copy")?.call_method1("deepcopy", (d,))
+}
+
 /// One control tick from Python: the core's `SampledController` with `dt` taken from `t`.
 #[pyclass(module = "gripcore._core", name = "Controller")]
 pub struct PyController {
@@ -114,10 +119,10 @@ impl PyController {
         self.tick.last_t()
     }
 
-    /// The config (the core's dict).
+    /// The config (the core's dict): a copy, so that editing it changes nothing here.
     #[getter]
-    fn config<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.config.bind(py).clone()
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        deep_copy(self.config.bind(py))
     }
 
     /// The largest gap between updates integrated, in control periods (`None`: any).

@@ -4,7 +4,7 @@
 //! `Controller` and this plant is `simulate` in that mode to the last bit, noise and all.
 //! Shared by `Plant` and `PlantBatch`.
 
-use gripcore::plant::{Plant, Measurement, Simulated};
+use gripcore::plant::{Measurement, Plant, Simulated};
 use gripcore::sim::disturbance::{Disturbance, Draw, Environment, SensorNoise};
 use gripcore::{Params, Vector6};
 

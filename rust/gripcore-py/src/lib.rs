@@ -9,6 +9,7 @@ mod controller;
 mod convert;
 mod env_plant;
 mod errors;
+mod friction;
 mod grasp_batch;
 mod many;
 mod memory;
@@ -18,10 +19,8 @@ mod outputs;
 mod plant;
 mod plant_batch;
 mod schema;
+mod shutdown;
 mod tick;
-
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::OnceLock;
 
 use gripcore::error::ConfigErrors;
 use gripcore::sim::log::Log;
@@ -31,6 +30,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
 
 use errors::{config_error, ConfigError, Violation};
+use shutdown::_at_exit;
+pub(crate) use shutdown::{attach, exiting, poll_signals, PLANT_RUNS};
 
 /// A finished (or stopped) run: its log and how it ended.
 pub struct Run {
@@ -43,49 +44,6 @@ pub struct Run {
 pub(crate) fn run(params: &Params, mut log: Log, keep_going: impl FnMut() -> bool) -> Run {
     let outcome = gripcore::sim::run(params, &mut log, keep_going);
     Run { log, outcome }
-}
-
-/// Set by an `atexit` hook when the interpreter starts to shut down: from then on no run
-/// in another thread touches Python again (a poll after finalization would panic in
-/// PyO3, and attaching while the interpreter finalizes may end the thread inside Rust).
-static EXITING: AtomicBool = AtomicBool::new(false);
-
-/// The thread that runs the interpreter's shutdown (and so the `atexit` hooks): a run it
-/// starts from an `atexit` hook may still poll, the interpreter being alive around it.
-static EXIT_THREAD: OnceLock<std::thread::ThreadId> = OnceLock::new();
-
-/// Run `f` with the GIL, from a thread that released it. Once the interpreter is shutting
-/// down, a run in any other thread never attaches again: its thread parks for good (the
-/// process is exiting; returning would make the run re-attach to a finalized interpreter).
-pub(crate) fn attach<R>(f: impl FnOnce(Python<'_>) -> R) -> R {
-    if EXITING.load(Ordering::Acquire) && EXIT_THREAD.get() != Some(&std::thread::current().id()) {
-        park_forever();
-    }
-    match Python::try_attach(f) {
-        Some(r) => r,
-        None => park_forever(),
-    }
-}
-
-/// Poll Python for a pending signal (Ctrl-C) from a thread that released the GIL:
-/// `Some(err)` to stop with that error (see [`attach`] for a shutting-down interpreter).
-fn poll_signals() -> Option<PyErr> {
-    attach(|py| py.check_signals()).err()
-}
-
-/// Never return (the interpreter is gone or going; the process exits around us).
-fn park_forever() -> ! {
-    loop {
-        std::thread::park();
-    }
-}
-
-/// Marks the interpreter as exiting (registered with `atexit` when the module loads).
-#[pyfunction]
-fn _at_exit() {
-    // Set once: the first shutdown is the only one (a second value is ignored).
-    let _ = EXIT_THREAD.set(std::thread::current().id());
-    EXITING.store(true, Ordering::Release);
 }
 
 /// A validated run: parameters, the warnings they deserve, and the size of its log.
@@ -424,7 +382,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::PyControllerBatch>()?;
     m.add_class::<command::PyCommand>()?;
     m.add_class::<plant::PyPlant>()?;
-    m.add_class::<plant::PyFriction>()?;
+    m.add_class::<friction::PyFriction>()?;
     m.add_class::<plant_batch::PyPlantBatch>()?;
     m.add_class::<grasp_batch::PyGraspBatch>()?;
     m.add_function(wrap_pyfunction!(plant::simulate_plant, m)?)?;

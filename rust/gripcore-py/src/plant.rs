@@ -1,19 +1,20 @@
 //! Plants from Python: gripcore's own as `Plant` (the `reset` / `step` interface any
-//! external plant offers), the LuGre law as `Friction` (for plants that have none, such
-//! as MuJoCo), and `simulate_plant`, gripcore's loop over any object with
+//! external plant offers; the LuGre law alone is `Friction`, in `friction.rs`), and
+//! `simulate_plant`, gripcore's loop over any object with
 //! `reset(cfg) -> (q, v, force)` and `step(tau, dt) -> (q, v, force)`.
 
 use gripcore::control::critic::ZSource;
 use gripcore::control::law::WithController;
 use gripcore::control::{Controller, ControllerKind};
-use gripcore::plant::{Truth, Plant, Measurement};
+use gripcore::plant::{Measurement, Plant, Truth};
 use gripcore::sim::log::Log;
 use gripcore::sim::{Outcome, PlantLoop};
 use gripcore::{Params, Vector6};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use std::sync::atomic::Ordering;
 
 use crate::arrays::{vec6, vec6_any};
 use crate::env_plant::EnvPlant;
@@ -141,75 +142,6 @@ pub fn check_dt(dt: f64) -> PyResult<()> {
     Ok(())
 }
 
-/// The configured LuGre law (3.2), (3.3), computed by the core, for plants that have none.
-#[pyclass(module = "gripcore._core", name = "Friction", frozen)]
-pub struct PyFriction {
-    friction: gripcore::plant::Friction,
-}
-
-#[pymethods]
-impl PyFriction {
-    #[new]
-    fn new(py: Python<'_>, cfg: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let p = params_of(py, &core_dict(py, cfg)?, "")?;
-        Ok(PyFriction {
-            friction: p.plant().friction,
-        })
-    }
-
-    /// The friction force `F` (N, opposing motion: `M v' = tau - F - ...`) and the
-    /// bristle rate `z'` (m/s) at velocity `v` and bristle state `z`.
-    fn __call__<'py>(
-        &self,
-        py: Python<'py>,
-        v: &Bound<'py, PyAny>,
-        z: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyTuple>> {
-        let (f, z_dot) = self.friction.eval(&vec6(v, "v")?, &vec6(z, "z")?);
-        PyTuple::new(py, [arr(py, &f), arr(py, &z_dot)])
-    }
-
-    /// For a plant that integrates the rest itself: write the generalized force the
-    /// friction applies, `-F` (N), at velocity `v` and bristle state `z` into `out`, and
-    /// advance `z` in place by one Euler step of `dt` s. Both float64 arrays of 6.
-    fn apply(
-        &self,
-        v: &Bound<'_, PyAny>,
-        z: &Bound<'_, PyArray1<f64>>,
-        dt: f64,
-        out: &Bound<'_, PyArray1<f64>>,
-    ) -> PyResult<()> {
-        let v = vec6(v, "v")?;
-        let mut zw = z
-            .try_readwrite()
-            .map_err(|_| PyValueError::new_err("z must be a writeable float64 array of 6"))?;
-        let zs = zw
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("z must be a contiguous float64 array of 6"))?;
-        if zs.len() != gripcore::AXES {
-            return Err(PyValueError::new_err("z must be a float64 array of 6"));
-        }
-        let zv = Vector6::from_column_slice(zs);
-        let (f, z_dot) = self.friction.eval(&v, &zv);
-        let mut ow = out
-            .try_readwrite()
-            .map_err(|_| PyValueError::new_err("out must be a writeable float64 array of 6"))?;
-        let os = ow
-            .as_slice_mut()
-            .map_err(|_| PyValueError::new_err("out must be a contiguous float64 array of 6"))?;
-        if os.len() != gripcore::AXES {
-            return Err(PyValueError::new_err("out must be a float64 array of 6"));
-        }
-        for (o, x) in os.iter_mut().zip(f.iter()) {
-            *o = -x;
-        }
-        for (zi, d) in zs.iter_mut().zip(z_dot.iter()) {
-            *zi += dt * d;
-        }
-        Ok(())
-    }
-}
-
 /// A Python object behind the core's `Plant` trait. The trait cannot fail: a Python error
 /// is kept, the reading turns NaN (so the loop stops at once) and the error is raised
 /// after the loop.
@@ -314,6 +246,9 @@ impl<'py, K: FnMut() -> bool> WithController for Work<'_, 'py, K> {
     }
 }
 
+/// Control periods between two releases of the GIL in a run over a plant.
+const YIELD_EVERY: u32 = 64;
+
 /// gripcore's sampled loop (reference, controller, metrics, divergence checks) over a
 /// Python plant: `plant.reset(reset_arg)`, then every control period `plant.step(tau,
 /// period)`. The run's dict, as `simulate` gives it.
@@ -370,19 +305,39 @@ pub fn simulate_plant<'py>(
         error: None,
     };
     let mut interrupt: Option<PyErr> = None;
+    let mut periods: u32 = YIELD_EVERY;
     let work = Work {
         params: &params,
         plant: external,
         log: &mut log,
-        keep_going: || match py.check_signals() {
-            Ok(()) => true,
-            Err(e) => {
-                interrupt = Some(e);
-                false
+        keep_going: || {
+            // The GIL is held for the run: let the other threads in now and then (the
+            // interpreter's shutdown among them), and stop once it has begun.
+            periods -= 1;
+            if periods == 0 {
+                periods = YIELD_EVERY;
+                if !crate::exiting() {
+                    py.detach(|| ());
+                }
+            }
+            if crate::exiting() {
+                interrupt = Some(pyo3::exceptions::PySystemExit::new_err(
+                    "the interpreter is exiting: the run over the plant stopped",
+                ));
+                return false;
+            }
+            match py.check_signals() {
+                Ok(()) => true,
+                Err(e) => {
+                    interrupt = Some(e);
+                    false
+                }
             }
         },
     };
+    crate::PLANT_RUNS.fetch_add(1, Ordering::AcqRel);
     let (outcome, error) = c.dispatch(work);
+    crate::PLANT_RUNS.fetch_sub(1, Ordering::AcqRel);
     if let Some(e) = error.or(interrupt) {
         return Err(e);
     }

@@ -123,6 +123,30 @@ pub(crate) fn clock_error(e: ClockError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
+/// A refused non-finite command, naming the input most likely to blame: the one with
+/// the largest magnitude.
+fn unsafe_error(e: ClockError, x: &Inputs) -> PyErr {
+    let named = [
+        ("q", Some(x.m.q)),
+        ("v", Some(x.m.v)),
+        ("force", Some(x.m.lambda)),
+        ("z", x.z),
+        ("friction", x.friction),
+    ];
+    let mut worst = ("q", 0usize, 0.0f64);
+    for (name, value) in named {
+        for (i, a) in value.iter().flat_map(|v| v.iter()).enumerate() {
+            if a.abs() > worst.2.abs() {
+                worst = (name, i, *a);
+            }
+        }
+    }
+    let (name, i, a) = worst;
+    PyValueError::new_err(format!(
+        "{e}; the readings are too large for the controller: {name}[{i}] = {a:e}"
+    ))
+}
+
 /// A named array as numpy: a vector, or a matrix of `rows x cols`.
 pub(crate) fn array<'py>(
     py: Python<'py>,
@@ -258,7 +282,10 @@ impl Tick {
 
     /// The update, once checked.
     pub(crate) fn apply(&mut self, x: &Inputs) -> PyResult<CoreCommand> {
-        self.apply_core(x).map_err(clock_error)
+        self.apply_core(x).map_err(|e| match e {
+            ClockError::Unsafe { .. } => unsafe_error(e, x),
+            e => clock_error(e),
+        })
     }
 
     /// [`Tick::apply`] without Python: for threads that run without the GIL.

@@ -140,7 +140,11 @@ fn check_metrics(out: &Outcome, t_last: f64) -> Result<(), TestCaseError> {
     let m = &out.metrics;
     let after = m.max_tracking_error_after_1s;
     prop_assert!(
-        if t_last >= 1.0 { after.is_finite() } else { after.is_nan() },
+        if t_last >= 1.0 {
+            after.is_finite()
+        } else {
+            after.is_nan()
+        },
         "max_tracking_error_after_1s = {after} for a run to t = {t_last}"
     );
     for (name, x) in [

@@ -1,6 +1,11 @@
 //! Shaped objects: the fingers' contacts derived from the geometry against hand
 //! computations, the rules of the `[object]` section, and runs against a disc.
-#![allow(clippy::unwrap_used, clippy::panic, clippy::indexing_slicing, missing_docs)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::panic,
+    clippy::indexing_slicing,
+    missing_docs
+)]
 
 use gripcore::config::geometry::{default_contact_points, FINGER_ANGLES_DEG};
 use gripcore::control::{ControllerKind, ForceSetpoint};
@@ -22,7 +27,12 @@ fn a_centred_disc_of_30_mm_gives_the_default_contact_points_and_radial_normals()
     let a = p.approach().unwrap();
     let qs = default_contact_points();
     for i in 0..6 {
-        assert!((a.contact[i] - qs[i]).abs() < 1e-14, "{i}: {} {}", a.contact[i], qs[i]);
+        assert!(
+            (a.contact[i] - qs[i]).abs() < 1e-14,
+            "{i}: {} {}",
+            a.contact[i],
+            qs[i]
+        );
         assert!((p.reference().end[i] - qs[i]).abs() < 1e-14);
     }
     for (f, deg) in FINGER_ANGLES_DEG.iter().enumerate() {
@@ -82,7 +92,10 @@ fn bad_objects_are_config_errors_naming_the_field() {
     c = disc(0.005);
     (c.object.centre_x, c.object.centre_y) = (-0.02, -0.02);
     let e = first(&c);
-    assert!(e.field == "object.shape" && e.rule.contains("stroke"), "{e:?}");
+    assert!(
+        e.field == "object.shape" && e.rule.contains("stroke"),
+        "{e:?}"
+    );
     c = Config::default();
     c.object.shape = ObjectShape::Box;
     c.object.corner_radius = 0.05;
@@ -121,7 +134,10 @@ fn pd_presses_a_frictionless_disc_to_the_normal_force_it_is_asked_for() {
         let th = deg.to_radians();
         let f_n = lx.hypot(ly);
         let depth = -o.distance(o.tips(&q)[f]).0;
-        assert!((f_n - o.law.ks * depth).abs() < 1e-9, "{f}: {f_n} {depth} {q:?}");
+        assert!(
+            (f_n - o.law.ks * depth).abs() < 1e-9,
+            "{f}: {f_n} {depth} {q:?}"
+        );
         assert!((lx / f_n - th.cos().abs()).abs() < 1e-3, "{f}: {lx} {ly}");
         // At rest, per axis Kv Lambda e = (1 + Kf)(lambda_d - lambda) with e along the
         // normal: f_n = ks k lambda_n / (1 + ks k), k = (1 + Kf) / (Kv Lambda) = 0.65.
@@ -157,4 +173,3 @@ fn per_axis_force_loops_slide_a_finger_off_a_frictionless_disc() {
         assert!(o.distance(tip).0 < -5e-4, "{tip:?}");
     }
 }
-

@@ -22,7 +22,13 @@ pub(super) struct Object {
     pub(super) lambda_d: Vector6,
 }
 
-fn error(errors: &mut ConfigErrors, field: &'static str, index: Option<Index>, value: f64, rule: &'static str) {
+fn error(
+    errors: &mut ConfigErrors,
+    field: &'static str,
+    index: Option<Index>,
+    value: f64,
+    rule: &'static str,
+) {
     errors.push(ConfigError {
         field,
         index,
@@ -89,21 +95,36 @@ pub(super) fn object(c: &Config, errors: &mut ConfigErrors) -> Option<Object> {
                 Unreachable::Misses(i) => (i, f64::NAN, "puts the object off a finger's approach line: it cannot reach it (index: the finger's x axis)"),
                 Unreachable::BeyondStroke(i, s) => (i, s, "puts a finger's contact beyond its stroke of 0.08 m along its approach line (value: the distance; index: the finger's x axis)"),
             };
-            error(errors, "object.shape", Some(Index::Axis(2 * i)), value, rule);
+            error(
+                errors,
+                "object.shape",
+                Some(Index::Axis(2 * i)),
+                value,
+                rule,
+            );
             return None;
         }
     };
     // The path ends `preload` past each contact along the approach line.
     let mut end = pairs(&approach.contact);
     for ((e, u), s) in end.iter_mut().zip(&line).zip(&sign) {
-        *e = [e[0] + o.preload * u[0] * s[0], e[1] + o.preload * u[1] * s[1]];
+        *e = [
+            e[0] + o.preload * u[0] * s[0],
+            e[1] + o.preload * u[1] * s[1],
+        ];
     }
     let lambda_d = if normal_setpoint {
         let d = pairs(&c.force.desired);
         for (i, [x, y]) in d.iter().enumerate() {
             if x.to_bits() != y.to_bits() {
                 let rule = "must give each finger one normal force when force.setpoint = \"normal\": its y entry equal to its x entry";
-                error(errors, "force.desired", Some(Index::Axis(2 * i + 1)), *y, rule);
+                error(
+                    errors,
+                    "force.desired",
+                    Some(Index::Axis(2 * i + 1)),
+                    *y,
+                    rule,
+                );
             }
         }
         contact.normal_components(&approach.normal, &d.map(|[x, _]| x))

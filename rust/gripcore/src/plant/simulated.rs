@@ -2,7 +2,7 @@
 //! state, advanced by RK4 substeps under a held torque, as a firmware loop or an external
 //! driver would meet real hardware.
 
-use super::{Gripper, Truth, Plant, PlantState, Measurement};
+use super::{Gripper, Measurement, Plant, PlantState, Truth};
 use crate::integrate::{rk4, rk4_with_k1};
 use crate::Vector6;
 

@@ -34,7 +34,12 @@ const fn spec(
 
 /// Every metric, in the order the bindings report them.
 pub const METRICS: [MetricSpec; 11] = [
-    spec("rms_tracking_error", "m", false, "RMS of e = q - q_d over all steps and axes"),
+    spec(
+        "rms_tracking_error",
+        "m",
+        false,
+        "RMS of e = q - q_d over all steps and axes",
+    ),
     spec("max_tracking_error", "m", false, "largest |e| over the run"),
     spec(
         "max_tracking_error_after_1s",
@@ -48,15 +53,30 @@ pub const METRICS: [MetricSpec; 11] = [
         false,
         "time after which max |e| stays within the settling band (inf: never)",
     ),
-    spec("settling_band", "m", false, "the settling band: 2 % of the longest path"),
+    spec(
+        "settling_band",
+        "m",
+        false,
+        "the settling band: 2 % of the longest path",
+    ),
     spec(
         "contact_time",
         "s",
         true,
         "first time the axis's force sensor read contact (inf: never)",
     ),
-    spec("contact_made", "", true, "whether the axis ever made contact"),
-    spec("final_force_error", "N", true, "lambda_d - lambda at the end"),
+    spec(
+        "contact_made",
+        "",
+        true,
+        "whether the axis ever made contact",
+    ),
+    spec(
+        "final_force_error",
+        "N",
+        true,
+        "lambda_d - lambda at the end",
+    ),
     spec(
         "force_overshoot",
         "N",

@@ -48,7 +48,11 @@ impl ObjectContact {
         };
         let mut q = pairs(start);
         let each = tips.iter().zip(line).zip(&self.sign).zip(q.iter_mut());
-        let out = a.point.iter_mut().zip(a.normal.iter_mut()).zip(a.depth.iter_mut());
+        let out = a
+            .point
+            .iter_mut()
+            .zip(a.normal.iter_mut())
+            .zip(a.depth.iter_mut());
         for (i, ((((tip, u), sign), q), ((point, normal), depth))) in each.zip(out).enumerate() {
             let local = self.pose.to_local(*tip);
             let u_local = {
@@ -73,7 +77,11 @@ impl ObjectContact {
 
     /// Each axis's share of a normal force `lambda_n` per finger at normals `normal`: the
     /// components its sensor reads, `-sign_j n_j lambda_n`, N.
-    pub fn normal_components(&self, normal: &[[f64; 2]; FINGERS], lambda_n: &[f64; FINGERS]) -> Vector6 {
+    pub fn normal_components(
+        &self,
+        normal: &[[f64; 2]; FINGERS],
+        lambda_n: &[f64; FINGERS],
+    ) -> Vector6 {
         let mut out = [[0.0; 2]; FINGERS];
         for (((o, n), s), &l) in out.iter_mut().zip(normal).zip(&self.sign).zip(lambda_n) {
             *o = [-s[0] * n[0] * l, -s[1] * n[1] * l];

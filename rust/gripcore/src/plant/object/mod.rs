@@ -65,13 +65,19 @@ impl Pose {
     #[inline(always)]
     pub fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
         let (dx, dy) = (p[0] - self.x, p[1] - self.y);
-        [self.cos * dx + self.sin * dy, -self.sin * dx + self.cos * dy]
+        [
+            self.cos * dx + self.sin * dy,
+            -self.sin * dx + self.cos * dy,
+        ]
     }
 
     /// A direction of the object's frame in the world's.
     #[inline(always)]
     pub fn to_world(&self, d: [f64; 2]) -> [f64; 2] {
-        [self.cos * d[0] - self.sin * d[1], self.sin * d[0] + self.cos * d[1]]
+        [
+            self.cos * d[0] - self.sin * d[1],
+            self.sin * d[0] + self.cos * d[1],
+        ]
     }
 }
 
@@ -136,7 +142,12 @@ impl ObjectContact {
 
     /// Each finger at `(q, v)`: its distance, normal and, where `on`, the law's forces.
     #[inline(always)]
-    pub fn fingers(&self, q: &Vector6, v: &Vector6, on: &[bool; FINGERS]) -> [FingerContact; FINGERS] {
+    pub fn fingers(
+        &self,
+        q: &Vector6,
+        v: &Vector6,
+        on: &[bool; FINGERS],
+    ) -> [FingerContact; FINGERS] {
         let tips = self.tips(q);
         let rates = pairs(v);
         let mut out = [FingerContact {

@@ -156,7 +156,10 @@ mod tests {
         let r = core::f64::consts::FRAC_1_SQRT_2;
         let s = e.ray_hit([0.06, 0.06], [-r, -r], 0.2).unwrap();
         let t = 1.0 / libm::sqrt(1.0 / 16e-4 + 1.0 / 4e-4);
-        assert!(close(s, (0.06 - t) * core::f64::consts::SQRT_2, 1e-12), "{s}");
+        assert!(
+            close(s, (0.06 - t) * core::f64::consts::SQRT_2, 1e-12),
+            "{s}"
+        );
         // The normal is the gradient (t/a^2, t/b^2) scaled: ratio 1 : 4.
         let (d, n) = e.distance([t, t]);
         assert!(close(d, 0.0, 1e-12));

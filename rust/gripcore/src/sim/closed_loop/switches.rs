@@ -107,9 +107,8 @@ impl<C: Controller> Model<C> {
                 let (Some(g0), Some(g1)) = (gap(&x.0.q), gap(&full.0.q)) else {
                     continue;
                 };
-                let g = |tau: f64| {
-                    gap(&self.frozen_step(t, tau, &x, draw, modes).0.q).unwrap_or(0.0)
-                };
+                let g =
+                    |tau: f64| gap(&self.frozen_step(t, tau, &x, draw, modes).0.q).unwrap_or(0.0);
                 // Already across at the start (the last step ended on the switch): now.
                 *tau = if (g0 > 0.0) == (g1 > 0.0) {
                     0.0
