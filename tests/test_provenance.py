@@ -53,6 +53,20 @@ def test_npz_and_xarray_carry_provenance(res, tmp_path):
     _check({k: ds.attrs[k] for k in ("gripcore_version", "config_sha256", "created")}, res.config)
 
 
+@pytest.mark.parametrize("name", ["rows.parquet", "rows.csv"])
+def test_a_saved_sampled_sweep_rebuilds_every_row_with_its_draws(tmp_path, name):
+    pytest.importorskip("pyarrow")
+    base = gripcore.presets.paper_case2("pd").replace("sim.t_end", 0.2)
+    sw = gripcore.sweep(base, sample={"contact.ks": gripcore.sample.LogUniform(100.0, 1000.0),
+                                      "controller.Kv": gripcore.sample.Uniform(10.0, 30.0, per_axis=True)},
+                        runs=3, seed=5, progress=False)
+    back = gripcore.load_sweep(sw.save(tmp_path / name))
+    assert back.sampled == sw.sampled == ("contact.ks", "controller.Kv")
+    for i in range(len(sw)):
+        assert back.config(i) == sw.config(i)
+    assert back.config(1).controller.Kv != back.config(2).controller.Kv
+
+
 @pytest.fixture(scope="module")
 def sw():
     pytest.importorskip("pandas")

@@ -64,6 +64,6 @@ from .frames import RUN_COLUMNS
 from .grid import grid_points
 from .result import SweepResult
 from .runner import sweep
-from .saved import load_sweep
+from .loading import load_sweep
 
 __all__ = ["RUN_COLUMNS", "SweepResult", "grid_points", "load_sweep", "sweep"]

@@ -1,6 +1,6 @@
 """A sweep's rows in a file with where they came from, and read back:
 :meth:`SweepResult.to_csv <gripcore.study.SweepResult.to_csv>`,
-:meth:`~gripcore.study.SweepResult.to_parquet` and :func:`load_sweep`.
+:meth:`~gripcore.study.SweepResult.to_parquet` and :func:`~gripcore.study.loading.load_sweep`.
 
 The metadata (:func:`sweep_metadata`) is the provenance (:mod:`gripcore.provenance`: the
 gripcore version, the first point's config fingerprint and the time written), each
@@ -20,7 +20,6 @@ from typing import TYPE_CHECKING, Any
 
 from .. import _core
 from .._atomic import atomic_file, atomic_path
-from ..config import Config
 from ..provenance import fingerprint, provenance
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -28,7 +27,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .result import SweepResult
 
-__all__ = ["META_KEY", "load_sweep", "metric_units", "sidecar", "sweep_metadata", "write_csv",
+__all__ = ["META_KEY", "metric_units", "sidecar", "sweep_metadata", "write_csv",
            "write_parquet"]
 
 META_KEY = b"gripcore"
@@ -57,6 +56,15 @@ def _column_units(sw: SweepResult) -> dict[str, str]:
     return out
 
 
+def _plain(x: Any) -> Any:
+    """``x`` with numpy scalars and tuples as JSON's own numbers and lists."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    return x.item() if hasattr(x, "item") and not isinstance(x, (str, bytes)) else x
+
+
 def sweep_metadata(sw: SweepResult) -> dict[str, Any]:
     """What a saved sweep records besides its rows (see the module)."""
     meta = provenance(sw.points[0] if sw.points else None)
@@ -69,6 +77,7 @@ def sweep_metadata(sw: SweepResult) -> dict[str, Any]:
         "units": _column_units(sw),
         "points": [p.to_toml() for p in sw.points],
         "points_sha256": [fingerprint(p) for p in sw.points],
+        "samples": _plain(sw.samples),
     })
     return meta
 
@@ -114,33 +123,3 @@ def _read(path: Path) -> tuple[pandas.DataFrame, dict[str, Any] | None]:
         raw = (table.schema.metadata or {}).get(META_KEY)
         return table.to_pandas(), None if raw is None else json.loads(raw.decode("utf-8"))
     raise ValueError(f"load_sweep: {str(path)!r} must end in .csv or .parquet")
-
-
-def load_sweep(path: str | os.PathLike[str]) -> SweepResult:
-    """Read a sweep written by ``SweepResult.to_csv`` / ``to_parquet`` (or ``sweep(...,
-    out=)``, ``gripcore sweep --out``) back as a :class:`~gripcore.study.SweepResult`:
-    its rows, points, fields, grid, runs, seed and warnings, with the file's provenance in
-    ``sw.provenance``. ``sw.config(i)`` re-runs row ``i``. A file without metadata (a CSV
-    without its sidecar) gives the rows with no points.
-
-    Raises:
-        FileNotFoundError: no such file.
-        ValueError: a suffix other than ``.csv`` / ``.parquet`` / ``.pq``.
-    """
-    from .result import SweepResult
-
-    p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"no sweep file {str(p)!r}")
-    df, meta = _read(p)
-    if meta is None:
-        return SweepResult(metrics=df, results=None, fields=(), points=[])
-    grid = meta.get("grid")
-    return SweepResult(
-        metrics=df, results=None, fields=tuple(meta.get("fields") or ()),
-        points=[Config.from_toml_str(t) for t in meta.get("points") or ()],
-        runs=meta.get("runs"), seed=meta.get("seed"),
-        warnings=tuple(meta.get("warnings") or ()),
-        grid=None if grid is None else {str(k): list(v) for k, v in grid.items()},
-        provenance={k: meta.get(k) for k in ("gripcore_version", "config_sha256", "created")},
-    )
