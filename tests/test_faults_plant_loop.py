@@ -59,7 +59,7 @@ def test_a_t_end_off_the_period_grid_ends_exactly_and_matches_sampled_mode(kind)
 
 def test_gripcores_own_plant_object_matches_too():
     cfg = _cfg("critic", t_end=0.0237, **{"noise.force": 0.01})
-    ours = gripcore.simulate(cfg, plant=gripcore.Plant(cfg))
+    ours = gripcore.simulate(cfg, plant=gripcore.Plant(cfg, environment=False))
     assert ours.t[-1] == 0.0237
     assert_results_identical(ours, run_quiet(cfg))
 

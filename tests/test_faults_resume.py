@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import gripcore
+from gripcore.study.result import SweepResult
 from gripcore.study import executors, output
 from gripcore.study.grid import draw_seeds
 from gripcore.study.resume import fingerprint_path
@@ -187,14 +188,14 @@ def test_an_oserror_writing_the_rows_carries_the_finished_rows(tmp_path, monkeyp
 
 def test_an_oserror_in_the_last_rewrite_carries_every_row(tmp_path, monkeypatch):
     out = tmp_path / "rows.csv"
-    real = output.write_table
+    real = SweepResult.save  # the last rewrite: the whole table with its metadata
 
-    def disk_full(df, path, **kw):
-        if len(df) == 6:
+    def disk_full(sw, path):
+        if len(sw) == 6:
             raise OSError(errno.ENOSPC, "No space left on device")
-        return real(df, path, **kw)
+        return real(sw, path)
 
-    monkeypatch.setattr(output, "write_table", disk_full)
+    monkeypatch.setattr(SweepResult, "save", disk_full)
     with pytest.raises(OSError) as info:
         _sweep(out=out)
     assert len(info.value.sweep_result) == 6

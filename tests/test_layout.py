@@ -169,8 +169,8 @@ def test_no_source_or_test_file_of_the_repository_over_450_lines():
 # ---------------------------------------------------------------- the documented surface
 
 #: The submodules the package's docstring documents, attributes of ``gripcore`` once imported.
-DOCUMENTED_SUBMODULES = {"cli", "config", "errors", "mujoco", "paper", "plot", "result", "result_file",
-                         "simulate", "study"}
+DOCUMENTED_SUBMODULES = {"cli", "config", "errors", "grasp", "mujoco", "paper", "plot", "provenance",
+                         "result", "result_file", "sample", "simulate", "study", "tuning"}
 
 
 def test_dir_of_gripcore_is_all_and_the_documented_submodules():

@@ -19,8 +19,13 @@ is laid out by role: :mod:`~gripcore.config` (:class:`Config`), :mod:`~gripcore.
 :mod:`~gripcore.result`, :mod:`~gripcore.errors`, :mod:`~gripcore.plot` (needs
 ``pip install 'gripcore[plot]'``), :mod:`~gripcore.study` (sweeps: ``pip install
 'gripcore[sweep]'``), :mod:`~gripcore.paper` (presets, claims, reproduction),
-:mod:`~gripcore.result_file` (the result file's format), :mod:`~gripcore.mujoco` (the same
-gripper in MuJoCo, imported on first use) and :mod:`~gripcore.cli`.
+:mod:`~gripcore.sample` (distributions over any field), :mod:`~gripcore.tuning` (``tune``,
+``compare_tuned``: ``pip install 'gripcore[tune]'``), :mod:`~gripcore.grasp` (the grasp
+metrics of a shaped object), :mod:`~gripcore.provenance` (the version and config fingerprint
+every artifact records), :mod:`~gripcore.result_file` (the result file's format),
+:mod:`~gripcore.mujoco` (the same gripper in MuJoCo, imported on first use),
+:mod:`~gripcore.gym` (a Gymnasium environment: ``pip install 'gripcore[gym]'``, imported on
+first use) and :mod:`~gripcore.cli`.
 """
 
 import importlib as _importlib

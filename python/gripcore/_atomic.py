@@ -8,17 +8,33 @@ temporary name is cut to fit)."""
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import secrets
 import stat
 from pathlib import Path
 from typing import IO, Iterator
 
-__all__ = ["NAME_MAX", "atomic_file", "atomic_path", "check_writable"]
+__all__ = ["NAME_MAX", "atomic_file", "atomic_path", "beside", "check_writable"]
 
 
 NAME_MAX = 255
 """The longest file name most file systems take, bytes."""
+
+
+def beside(path: str | os.PathLike[str], suffix: str) -> Path:
+    """The file next to ``path`` named ``path``'s name + ``suffix``; for a name too long
+    for that, the name cut and a digest of the whole name put in its place, so two long
+    names never share it."""
+    p = Path(path)
+    name = p.name + suffix
+    if len(name.encode("utf-8", "surrogateescape")) > NAME_MAX:
+        tag = "~" + hashlib.sha256(p.name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
+        stem = p.name
+        while len((stem + tag + suffix).encode("utf-8", "surrogateescape")) > NAME_MAX:
+            stem = stem[:-1]
+        name = stem + tag + suffix
+    return p.with_name(name)
 
 
 def _final(path: Path) -> Path:

@@ -1,5 +1,6 @@
 """The views of a :class:`~gripcore.result.Result` for notebooks and labelled-data
-tools: :func:`to_xarray` (``Result.to_xarray``) and :func:`result_html`
+tools: :func:`to_pandas` (``Result.to_pandas``), :func:`to_xarray` (``Result.to_xarray``)
+and :func:`result_html`
 (``Result._repr_html_``, with a small inline PNG when matplotlib is installed)."""
 
 from __future__ import annotations
@@ -15,11 +16,73 @@ from ._axes import AXES, N_AXES
 from ._outputs import QUANTITIES, TIME, UNIT_OF, WEIGHTS_NORM
 
 if TYPE_CHECKING:  # pragma: no cover
+    import pandas
     import xarray
 
     from .result import Result
 
-__all__ = ["result_html", "to_xarray"]
+__all__ = ["UNITS", "result_html", "to_pandas", "to_xarray"]
+
+#: The ``units=`` of :meth:`Result.to_pandas <gripcore.result.Result.to_pandas>`.
+UNITS: tuple[str, ...] = ("columns", "attrs")
+
+
+def to_pandas(res: Result, layout: str, units: str) -> pandas.DataFrame:
+    """``res`` as a DataFrame: see :meth:`Result.to_pandas <gripcore.result.Result.to_pandas>`."""
+    try:
+        import pandas as pd
+    except ImportError as e:
+        raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
+    if units not in UNITS:
+        raise ValueError(f"units must be 'columns' or 'attrs', got {units!r}")
+    bare = units == "attrs"
+    arrays = res._arrays()
+    if layout == "wide":
+        cols: dict[str, np.ndarray] = {}
+        unit_of: dict[str, str] = {TIME: UNIT_OF[TIME]}
+        for key, unit in QUANTITIES.items():
+            for i, ax in enumerate(AXES):
+                name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
+                cols[name] = arrays[key][:, i]
+                unit_of[f"{key}_{ax}"] = unit
+        cols["weights_norm"] = res.weights_norm
+        unit_of[WEIGHTS_NORM] = UNIT_OF[WEIGHTS_NORM]
+        df = pd.DataFrame(cols, index=pd.Index(res.t, name=TIME if bare else f"{TIME} [{UNIT_OF[TIME]}]"))
+        if bare:
+            df.attrs["units"] = unit_of
+        return df
+    if layout == "long" and bare:
+        df = to_pandas(res, "long", "columns")
+        df.attrs["units"] = dict(UNIT_OF)
+        return df.drop(columns="unit")
+    if layout == "long":
+        n = len(res)
+        frames = []
+        for key, unit in QUANTITIES.items():
+            frames.append(
+                pd.DataFrame(
+                    {
+                        "t": np.tile(res.t, N_AXES),
+                        "axis": np.repeat(np.array(AXES, dtype=object), n),
+                        "quantity": key,
+                        "unit": unit,
+                        "value": arrays[key].T.reshape(-1),
+                    }
+                )
+            )
+        frames.append(
+            pd.DataFrame(
+                {
+                    "t": res.t,
+                    "axis": "",
+                    "quantity": WEIGHTS_NORM,
+                    "unit": UNIT_OF[WEIGHTS_NORM],
+                    "value": res.weights_norm,
+                }
+            )
+        )
+        return pd.concat(frames, ignore_index=True)
+    raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
 
 
 def to_xarray(res: Result) -> xarray.Dataset:

@@ -25,7 +25,8 @@ from .provenance import provenance as _provenance
 from .result_file import FORMAT_VERSION as _FORMAT_VERSION
 from .errors import ResultFileError
 from .result_file import read_result_file, result_path
-from ._outputs import QUANTITIES, TIME, UNIT_OF, WEIGHTS_NORM
+from ._outputs import QUANTITIES, TIME, WEIGHTS_NORM
+from ._result_views import UNITS
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -34,7 +35,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["AXES", "QUANTITIES", "UNITS", "Result", "load", "result_path"]
 
-UNITS: tuple[str, ...] = ("columns", "attrs")
 """Where :meth:`Result.to_pandas` puts the units: in the column names (``"q_x1 [m]"``,
 the default) or in ``DataFrame.attrs["units"]`` with bare names (``"q_x1"``)."""
 
@@ -221,60 +221,7 @@ class Result:
         in ``df.attrs["units"]`` (column or quantity -> unit, ``"t"`` -> ``"s"``,
         ``weights_norm`` -> ``""``): ``df["q_x1"]``, ``df.attrs["units"]["q_x1"] == "m"``.
         """
-        try:
-            import pandas as pd
-        except ImportError as e:
-            raise ImportError("Result.to_pandas needs pandas: pip install 'gripcore[sweep]'") from e
-        if units not in UNITS:
-            raise ValueError(f"units must be 'columns' or 'attrs', got {units!r}")
-        bare = units == "attrs"
-        arrays = self._arrays()
-        if layout == "wide":
-            cols: dict[str, np.ndarray] = {}
-            unit_of: dict[str, str] = {TIME: UNIT_OF[TIME]}
-            for key, unit in QUANTITIES.items():
-                for i, ax in enumerate(AXES):
-                    name = f"{key}_{ax}" if bare else f"{key}_{ax} [{unit}]"
-                    cols[name] = arrays[key][:, i]
-                    unit_of[f"{key}_{ax}"] = unit
-            cols["weights_norm"] = self.weights_norm
-            unit_of[WEIGHTS_NORM] = UNIT_OF[WEIGHTS_NORM]
-            df = pd.DataFrame(cols, index=pd.Index(self.t, name=TIME if bare else f"{TIME} [{UNIT_OF[TIME]}]"))
-            if bare:
-                df.attrs["units"] = unit_of
-            return df
-        if layout == "long" and bare:
-            df = self.to_pandas("long")
-            df.attrs["units"] = dict(UNIT_OF)
-            return df.drop(columns="unit")
-        if layout == "long":
-            n = len(self)
-            frames = []
-            for key, unit in QUANTITIES.items():
-                frames.append(
-                    pd.DataFrame(
-                        {
-                            "t": np.tile(self.t, N_AXES),
-                            "axis": np.repeat(np.array(AXES, dtype=object), n),
-                            "quantity": key,
-                            "unit": unit,
-                            "value": arrays[key].T.reshape(-1),
-                        }
-                    )
-                )
-            frames.append(
-                pd.DataFrame(
-                    {
-                        "t": self.t,
-                        "axis": "",
-                        "quantity": WEIGHTS_NORM,
-                        "unit": UNIT_OF[WEIGHTS_NORM],
-                        "value": self.weights_norm,
-                    }
-                )
-            )
-            return pd.concat(frames, ignore_index=True)
-        raise ValueError(f"layout must be 'wide' or 'long', got {layout!r}")
+        return _views.to_pandas(self, layout, units)
 
     def to_xarray(self) -> xarray.Dataset:
         """The logged arrays as an :class:`xarray.Dataset` (needs xarray:

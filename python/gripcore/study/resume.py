@@ -23,7 +23,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .._atomic import NAME_MAX, atomic_file
+from .._atomic import atomic_file, beside
 from ..config import Config
 from .frames import pandas_module
 from .grid import column_value
@@ -41,15 +41,7 @@ SUFFIX = ".sweep.json"
 def fingerprint_path(out: str | os.PathLike[str]) -> Path:
     """Where the fingerprint of the sweep writing ``out`` is kept: ``out`` + ``.sweep.json``
     (for a name too long for that, the name cut and a digest of it in its place)."""
-    p = Path(out)
-    name = p.name + SUFFIX
-    if len(name.encode("utf-8", "surrogateescape")) > NAME_MAX:  # a long name: cut, made unique
-        tag = "~" + hashlib.sha256(p.name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
-        stem = p.name
-        while len((stem + tag + SUFFIX).encode("utf-8", "surrogateescape")) > NAME_MAX:
-            stem = stem[:-1]
-        name = stem + tag + SUFFIX
-    return p.with_name(name)
+    return beside(out, SUFFIX)
 
 
 def _digest(items: Sequence[Any]) -> str:

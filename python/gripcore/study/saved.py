@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .. import _core
-from .._atomic import atomic_file, atomic_path
+from .._atomic import atomic_file, atomic_path, beside
 from ..provenance import fingerprint, provenance
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -40,9 +40,9 @@ def metric_units() -> dict[str, str]:
 
 
 def sidecar(path: str | os.PathLike[str]) -> Path:
-    """The metadata file next to a CSV: ``FILE.csv.meta.json``."""
-    p = Path(path)
-    return p.with_name(p.name + ".meta.json")
+    """The metadata file next to a CSV: ``FILE.csv.meta.json`` (a name too long for that
+    cut, as :func:`gripcore._atomic.beside` does)."""
+    return beside(path, ".meta.json")
 
 
 def _column_units(sw: SweepResult) -> dict[str, str]:
