@@ -172,9 +172,13 @@ def test_no_source_or_test_file_of_the_repository_over_450_lines():
 DOCUMENTED_SUBMODULES = {"cli", "config", "errors", "grasp", "mujoco", "paper", "plot", "provenance",
                          "result", "result_file", "sample", "simulate", "study", "tuning"}
 
+#: Submodules that become attributes of ``gripcore`` only when something imports them (the
+#: Gymnasium environment needs its extra; the grasp plot and the animation need matplotlib).
+LAZY_SUBMODULES = {"animate", "gym", "plot_grasp"}
+
 
 def test_dir_of_gripcore_is_all_and_the_documented_submodules():
-    public = {n for n in dir(gripcore) if not n.startswith("_")}
+    public = {n for n in dir(gripcore) if not n.startswith("_")} - LAZY_SUBMODULES
     surface = set(gripcore.__all__) - {"__version__"}  # `plot`, `simulate` are in both
     assert public - (DOCUMENTED_SUBMODULES - surface) == surface
     assert {"Any", "sys", "importlib", "annotations"}.isdisjoint(dir(gripcore))
