@@ -4,9 +4,6 @@
 //! threads without the GIL. Row `i` is a `Controller` + `Plant` loop of `cfgs[i]`, to
 //! the bit: the stepping of the Gymnasium vector environment.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
 use gripcore::control::critic::ZSource;
 use gripcore::control::{ControllerKind, Measurement};
 use gripcore::plant::Plant;
@@ -16,11 +13,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::arrays::rows;
+use crate::chunks::in_chunks;
 use crate::env_plant::EnvPlant;
 use crate::tick::{array, core_dict, params_of, Inputs, Tick};
-
-/// Loops per thread below which a step runs on the calling thread alone.
-const PER_THREAD: usize = 8;
 
 /// One closed loop: its controller, its plant and its period count.
 #[derive(Clone)]
@@ -192,36 +187,12 @@ impl PyGraspBatch {
                 "scale must be finite, got {scale}"
             )));
         }
-        let workers = self.threads.min(n.div_ceil(PER_THREAD)).max(1);
+        let threads = self.threads;
         let loops = &mut self.loops;
         py.detach(|| {
-            if workers <= 1 {
-                advance_all(loops, &actions, scale);
-                return;
-            }
-            let size = n.div_ceil(workers);
-            let chunks: Vec<Mutex<(&mut [Loop], &[Vector6])>> = loops
-                .chunks_mut(size)
-                .zip(actions.chunks(size))
-                .map(Mutex::new)
-                .collect();
-            let next = AtomicUsize::new(0);
-            let work = || loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(chunk) = chunks.get(i) else { break };
-                if let Ok(mut g) = chunk.lock() {
-                    let (l, a) = &mut *g;
-                    advance_all(l, a, scale);
-                }
-            };
-            std::thread::scope(|s| {
-                for _ in 1..workers {
-                    let w = &work;
-                    let builder = std::thread::Builder::new().name("gripcore-loops".into());
-                    let _started = builder.spawn_scoped(s, w);
-                }
-                work();
-            });
+            in_chunks(loops, &actions, threads, "gripcore-loops", |a, b| {
+                advance_all(a, b, scale)
+            })
         });
         if let Some(i) = self.loops.iter().position(|l| l.failed) {
             return Err(PyValueError::new_err(format!(

@@ -4,6 +4,7 @@
 
 mod arrays;
 mod batch;
+mod chunks;
 mod command;
 mod controller;
 mod convert;

@@ -3,9 +3,6 @@
 //! of a vector environment. Each plant is a `Plant` (its environment included), so row
 //! `i` of a batch is what `Plant(cfgs[i])` gives.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
 use gripcore::plant::Measurement;
 use gripcore::Vector6;
 use pyo3::exceptions::PyValueError;
@@ -13,12 +10,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::arrays::rows;
+use crate::chunks::in_chunks;
 use crate::env_plant::EnvPlant;
 use crate::plant::check_dt;
 use crate::tick::{array, core_dict, params_of};
-
-/// Plants per thread below which a step runs on the calling thread alone.
-const PER_THREAD: usize = 8;
 
 /// `n` plants stepped together.
 #[pyclass(module = "gripcore._core", name = "PlantBatch")]
@@ -141,38 +136,12 @@ impl PyPlantBatch {
         let n = self.plants.len();
         let tau = rows(tau, "tau", n)?;
         check_dt(dt)?;
-        let workers = self.threads.min(n.div_ceil(PER_THREAD)).max(1);
+        let threads = self.threads;
         let plants = &mut self.plants;
         py.detach(|| {
-            if workers <= 1 {
-                step_all(plants, &tau, dt);
-                return;
-            }
-            let size = n.div_ceil(workers);
-            // Each worker takes the next chunk when free; a thread that cannot be started
-            // leaves its chunks to the others (this one always works too).
-            let chunks: Vec<Mutex<(&mut [EnvPlant], &[Vector6])>> = plants
-                .chunks_mut(size)
-                .zip(tau.chunks(size))
-                .map(Mutex::new)
-                .collect();
-            let next = AtomicUsize::new(0);
-            let work = || loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(chunk) = chunks.get(i) else { break };
-                if let Ok(mut g) = chunk.lock() {
-                    let (p, t) = &mut *g;
-                    step_all(p, t, dt);
-                }
-            };
-            std::thread::scope(|s| {
-                for _ in 1..workers {
-                    let w = &work;
-                    let builder = std::thread::Builder::new().name("gripcore-plants".into());
-                    let _started = builder.spawn_scoped(s, w);
-                }
-                work();
-            });
+            in_chunks(plants, &tau, threads, "gripcore-plants", |a, b| {
+                step_all(a, b, dt)
+            })
         });
         readings(py, &self.plants)
     }
