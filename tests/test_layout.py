@@ -145,7 +145,7 @@ def test_the_stub_is_short_too():
     assert len(stub.read_text(encoding="utf-8").splitlines()) <= MAX_LINES
 
 
-REPO = PACKAGE.parent.parent
+REPO = Path(__file__).resolve().parent.parent  # the checkout (the package may be installed)
 MAX_REPO_LINES = 450
 SOURCE_DIRS = ("python", "rust", "tests", "benches", "examples", "docs")
 
