@@ -168,20 +168,20 @@ def analyse(outcomes: Mapping[str, Outcome], readings: Sequence,
             cl = {c.key: c.verdict for c in _claims.evaluate(runs, hz)}
             beats, why = beats_pd(runs, hz)
             rows.append(Row(sub, name, cl, beats, why))
-    screen = []
+    screened = []
     for sub in subsets():
         key = f"search/as-printed/{label(sub)}/screen" if sub else "search/as-printed/as printed/screen"
         o = outcomes.get(key)
         if o is None:
             continue
         text, away = screen.screen_text(o)
-        screen.append((sub, text, away))
+        screened.append((sub, text, away))
     winners = [r for r in rows if r.beats == "beats"]
     size = min((len(r.sub) for r in winners), default=None)
     near = [r for r in rows if r.beats == "matches"]
     near_size = min((len(r.sub) for r in near), default=None)
     return Search(rows, [r for r in winners if len(r.sub) == size], size,
-                  [r for r in near if len(r.sub) == near_size], screen)
+                  [r for r in near if len(r.sub) == near_size], screened)
 
 
 def report_lines(s: Search) -> list[str]:
