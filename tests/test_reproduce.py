@@ -94,14 +94,13 @@ def test_closest_ranks_by_the_critics_own_claims_only():
     assert closest(verdicts) == "unit"
 
 
-def test_the_tuning_hook_renders_a_result_table_or_says_not_run():
+def test_the_tuning_table_renders_records_and_dataframes_alike():
     pd = pytest.importorskip("pandas")
     rows = [{"controller": "pd", "seed": 0, "held_out": 0.123456}, {"controller": "critic", "seed": 1, "held_out": 2.0}]
     for table in (rows, pd.DataFrame(rows)):
         lines = findings.tuning_table(table)
         assert lines[0] == "| controller | seed | held_out |" and lines[2] == "| pd | 0 | 0.1235 |"
-    assert any("Not yet run" in line for line in findings.tuning_lines(None))
-    assert "| critic | 1 | 2 |" in findings.tuning_lines(rows)
+    assert "| critic | 1 | 2 |" in findings.tuning_table(rows)
 
 
 def test_the_e12_and_input_scale_switches_validate_and_default_to_the_printed_critic():

@@ -1,7 +1,8 @@
 """Parts of ``report.md`` written from the runs: the three facts of the printed model every
 report states with its numbers (the inert NN, the shared robust term, the E9 push), the
 friction reading's table (the printed critic, the critic with integral action, PID, each
-judged against PD), and the hook of the fair tuning study (:func:`tuning_lines`)."""
+judged against PD), and the markdown of a tuning study's tables (:func:`tuning_table`, used by
+:mod:`.remark3`)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from .jobs import Outcome
 from .readings import Reading
 from .readings import runs as _runs
 
-__all__ = ["facts_lines", "friction_lines", "friction_verdicts", "tuning_lines", "tuning_table"]
+__all__ = ["facts_lines", "friction_lines", "friction_verdicts", "tuning_table"]
 
 
 def _table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> list[str]:
@@ -139,16 +140,3 @@ def tuning_table(rows: Any) -> list[str]:
     def cell(x: Any) -> str:
         return f"{x:.4g}" if isinstance(x, (float, np.floating)) else "" if x is None else str(x)
     return _table(header, [[cell(r.get(k)) for k in header] for r in records])
-
-
-def tuning_lines(result: Any = None) -> list[str]:
-    """The report's section on the fair tuning study (its answer to Remark 3): the table
-    of ``gripcore.compare_tuned`` if given, else the statement that it has not been run."""
-    lines = ["## The fair tuning study (Remark 3)", ""]
-    if result is None:
-        return lines + ["**Not yet run.** Remark 3's full test is PD, PID and the critic each tuned over its own "
-                        "gains with an equal budget, on the same training and held-out objects, over several "
-                        "seeds, with cross-evaluation of the shared gains and the critic's ablations. It needs "
-                        "the tuning harness (`gripcore.compare_tuned`), which is not part of this build; R3 above "
-                        "judges only the untuned preset gains.", ""]
-    return lines + tuning_table(result) + [""]

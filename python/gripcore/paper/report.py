@@ -15,7 +15,7 @@ from ..config import Config
 from ..provenance import provenance
 from ..result import Result
 from . import claims as _claims
-from . import diagnosis, findings, presets, search
+from . import diagnosis, findings, presets, remark3, search
 from .jobs import Outcome
 from .readings import (CASES, DEFAULT_READING, READINGS, SENSITIVITY, VARIANTS, Reading, Variant,
                        config)
@@ -169,8 +169,8 @@ class Report:
     cpu: dict[str, float]
     figures: dict[str, list[Path]]
     threads: int
-    tuned: Any = None
-    """A ``gripcore.compare_tuned`` result table, once the study is wired (None: not run)."""
+    tuned: Optional[remark3.Study] = None
+    """The fair tuning study (:mod:`.remark3`); None: not run (``--quick``)."""
 
 
 COLUMNS = {"C1a": "C1a tracking", "C1b": "C1b vs PD", "C2": "C2 stops, no damage", "C3": "C3 PD fails",
@@ -250,7 +250,7 @@ def write_report(rep: Report, out: Path) -> str:
     for r in rep.readings:
         if r.extra:
             parts += findings.friction_lines(r, rep.outcomes)
-    parts += findings.tuning_lines(rep.tuned)
+    parts += remark3.report_lines(rep.tuned, rep.quick)
     if rep.diag is not None:
         parts += diagnosis.report_lines(rep.diag)
     if rep.found is not None:
@@ -320,9 +320,7 @@ def readme_section(rep: Report) -> str:
         lines += diagnosis.summary_lines(rep.diag) + [""]
     if rep.found is not None:
         lines += search.summary_lines(rep.found) + [""]
-    if rep.tuned is None:
-        lines += ["The fair tuning study (PD, PID and the critic each tuned with an equal budget) is not yet "
-                  "run; R3 judges the untuned preset gains only.", ""]
+    lines += [remark3.summary_line(rep.tuned), ""]
     lines += ["The report (`report.md`) has every number, the errata rows (E1-E12) with their runs, and the "
               "figures of the default reading and of the closest one.",
               "<!-- --8<-- [end:reproduces] -->", ""]

@@ -6,8 +6,10 @@ with the ``critic``, ``pd`` and ``exact`` controllers under each reading of the 
 of :mod:`gripcore.paper.claims` per reading; diagnoses the critic (:mod:`.diagnosis`:
 the errata E9-E11 with the runs that show them, and why the as-printed critic runs away);
 searches, beyond the paper, for the smallest set of the critic's switches under which it
-beats PD (:mod:`.search`); and writes Figs. 3-9 and ``report.md``. Nothing is tuned: every
-run uses the presets as documented, or the one documented change its row names.
+beats PD (:mod:`.search`); runs the fair tuning study, the report's answer to Remark 3
+(:mod:`.remark3`: PD, PID and the critic tuned with equal budgets, ``--quick`` skips it); and
+writes Figs. 3-9 and ``report.md``. Outside the study nothing is tuned: every run uses the
+presets as documented, or the one documented change its row names.
 
 Every run goes to one thread pool (:mod:`.jobs`), longest first, with a progress bar on
 stderr; the report says how long each part took.
@@ -23,7 +25,7 @@ from typing import Sequence
 
 from .._atomic import atomic_file
 from . import claims as _claims
-from . import diagnosis, figures, search
+from . import diagnosis, figures, remark3, search
 from .jobs import run_jobs
 from .readings import (DEFAULT_READING, READINGS, SENSITIVITY, VARIANTS, Reading, Variant, config,
                        reading_jobs, step_check_jobs, variant_jobs)
@@ -46,7 +48,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     ap.add_argument("--out", default="figures", help="output directory (default: figures)")
     ap.add_argument("--quick", action="store_true",
-                    help="skip the as-printed and friction readings (short steps), the diagnosis and the search")
+                    help="skip the as-printed and friction readings (short steps), the diagnosis, the search "
+                    "and the tuning study")
     ap.add_argument("--threads", type=int, default=None, help="worker threads (default: all cores)")
     ap.add_argument("--no-progress", action="store_true",
                     help="no progress on stderr (default: a bar on a terminal, else one line per stage)")
@@ -81,6 +84,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     cpu: dict[str, float] = {}
     for o in outcomes.values():
         cpu[o.job.part] = cpu.get(o.job.part, 0.0) + o.seconds
+    tuned = None if args.quick else remark3.run(readings, threads=threads, outcomes=outcomes)
+    if tuned is not None:
+        cpu["tuning study (CPU seconds)"] = sum(c for _, c in tuned.seconds.values())
+    t_study = time.perf_counter()
     verdicts = {r.name: _claims.evaluate(_runs(outcomes, f"reading/{r.name}")[0], r.horizons()) for r in readings}
     best = closest(verdicts)
     diag = None if args.quick else diagnosis.analyse(outcomes, {r.name: _runs(outcomes, f"reading/{r.name}")[0] for r in readings})
@@ -93,9 +100,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     t_figs = time.perf_counter()
     timings = {"runs (one pool, all parts)": t_runs - t0,
                "default figures (drawn while the pool ran)": t_default_figs[0],
-               "judging and diagnosis": t_analysis - t_runs,
+               "fair tuning study": t_study - t_runs,
+               "judging and diagnosis": t_analysis - t_study,
                "figures of the closest reading": t_figs - t_analysis}
-    rep = Report(args.quick, verdicts, outcomes, readings, best, diag, found, timings, cpu, figs, threads)
+    rep = Report(args.quick, verdicts, outcomes, readings, best, diag, found, timings, cpu, figs, threads, tuned)
     timings["total"] = time.perf_counter() - t0
     text = write_report(rep, out)
     with atomic_file(out / "report.md", "w") as f:
@@ -106,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"[{r.name}] " + "  ".join(f"{c.key}: {c.verdict}" for c in verdicts[r.name]))
     if found is not None:
         print(search.summary_lines(found)[0])
+    if tuned is not None:
+        print(remark3.summary_line(tuned))
     n = sum(len(p) for p in figs.values())
     print(f"wrote {n} figures and {out / 'report.md'} in {timings['total']:.1f} s")
     return 0
