@@ -32,7 +32,8 @@ def _result(critic_paper: float, pd_tuned: list[float], gamma0: list[float]):
 
 
 def test_remark3_holds_only_if_the_untuned_critic_matches_the_tuned_baseline_in_every_seed():
-    assert remark3.answer(_result(1.0, [1.5, 1.0, 3.0], [2.0] * 3))[0] == "holds"
+    verdict, text = remark3.answer(_result(1.0, [1.5, 1.0, 3.0], [2.0] * 3))
+    assert verdict == "holds" and "lowest held-out cost in 1 of 3 seeds" in text  # tuned 2.0 beats pd's 3.0 only
     verdict, text = remark3.answer(_result(1.0, [2.0, 0.5, 2.0], [2.0] * 3))
     assert verdict == "mixed" and "in 2 of 3 seeds" in text
     verdict, text = remark3.answer(_result(4.0, [2.0, 0.5, 2.0], [2.0] * 3))
@@ -83,6 +84,11 @@ def test_a_reading_outside_the_budget_is_reported_with_its_scaled_cost():
     total = sum(x * scale * TINY.runs(friction.kind(c)) for c, x in seconds.items() if c != "exact")
     assert f"about {total:.0f} s" in text and "dt = 2e-05 s" in text
     assert "outside the study's budget" in remark3._estimate(friction, TINY, {})
+    # A reading without a PID run (as printed: critic, pd, exact) prices PID at PD's run.
+    del outcomes["reading/friction/case2/pid, Ki = 100"]
+    total += (seconds["pd"] - seconds["pid, Ki = 100"]) * scale * TINY.runs("pid")
+    text = remark3._estimate(friction, TINY, outcomes)
+    assert f"about {total:.0f} s" in text and "(as pd's)" in text
 
 
 def test_the_study_is_skipped_without_optuna_and_in_quick(monkeypatch):

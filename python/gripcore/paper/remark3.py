@@ -86,18 +86,25 @@ def _optuna_missing() -> Optional[str]:
     return None
 
 
+def _own_run(outcomes: Mapping[str, Outcome], head: str, reading: Reading, kind: str) -> Optional[Outcome]:
+    return next((o for n, o in outcomes.items() if n.startswith(head) and o.job.cfg.controller.kind == kind
+                 and n[len(head):] in (kind, *reading.extra)), None)
+
+
 def _estimate(reading: Reading, budget: Budget, outcomes: Mapping[str, Outcome]) -> str:
     """Why ``reading`` is left out: its measured Case 2 run seconds, scaled to the study."""
     total, parts = 0.0, []
     head = f"reading/{reading.name}/case2/"
     for c in budget.controllers:  # the reading's own run of that law (its extra one, e.g. "pid, Ki = 100")
-        o = next((o for n, o in outcomes.items() if n.startswith(head) and o.job.cfg.controller.kind == c
-                  and n[len(head):] in (c, *reading.extra)), None)
+        o = _own_run(outcomes, head, reading, c)
+        note = ""
+        if o is None and c == "pid":  # a PID step costs about a PD step (1.2 times, at the default reading)
+            o, note = _own_run(outcomes, head, reading, "pd"), " (as pd's)"
         if o is None or o.seconds <= 0:
             return f"not run: outside the study's budget (dt = {reading.dt:g} s)"
         per = o.seconds * budget.t_end / float(o.job.cfg.sim.t_end)
         total += per * budget.runs(c)
-        parts.append(f"{c} {per:.2g} s")
+        parts.append(f"{c} {per:.2g} s{note}")
     return (f"not run: at its dt = {reading.dt:g} s one {budget.t_end:g} s run costs about "
             + ", ".join(parts) + f" (this run's Case 2 runs, scaled), so the study would take about "
             f"{total:.0f} s, outside the report's time budget")
@@ -154,6 +161,9 @@ def answer(result: Any) -> tuple[str, str]:
             + f" (mean over {len(seeds)} seeds); it is at or below the best tuned baseline in {below} of "
             f"{len(seeds)} seeds. Tuning moves the critic's own cost from {float(t['critic', PAPER]):.3g} "
             f"to {tuned:.3g} ({100 * (tuned / float(t['critic', PAPER]) - 1):+.0f} %).")
+    wins = result.table().set_index(["controller", "variant"])["wins"]
+    text += (f" Tuned, the critic has the lowest held-out cost in {int(wins['critic', TUNED])} of {len(seeds)} "
+             "seeds.")
     abl = [(v, float(t["critic", v])) for v in ("Gamma = 0", "P = 0", "K = 0") if ("critic", v) in t.index]
     if abl:
         text += " Ablated, the tuned critic's cost is " + ", ".join(
@@ -172,7 +182,7 @@ def _budget_text(s: Study) -> str:
             f"the tuned rows are what this budget reaches, not the best gains there are) "
             f"(`gripcore.tuning.GAINS`: pd Kv, Lambda, Kf; pid adds Ki, Kfi; critic adds Gamma, P, K; each "
             f"log-uniform from a tenth to ten times the preset), each trial scored on the same {b.train} training "
-            f"objects (drawn per seed), objective `{b.objective}` (C1 + C2 + C4, each term 1 at its threshold; "
+            f"object{'s' if b.train != 1 else ''} (drawn per seed), objective `{b.objective}` (C1 + C2 + C4, each term 1 at its threshold; "
             f"the mean over the objects); judged on the same {b.test} held-out objects; {b.seeds} seeds; "
             f"Case 2 to t_end = {b.t_end:g} s for training and held-out runs alike (the judges above use each "
             f"reading's own horizon, 40 s at `reflected` and `unit`: here the force has less time to settle). Objects: `gripcore.tuning.DEFAULT_OBJECTS` (stiffness "
@@ -184,7 +194,7 @@ def report_lines(s: Optional[Study], quick: bool = False) -> list[str]:
     """The report's section on the study."""
     lines = ["## The fair tuning study (Remark 3)", ""]
     if s is None:
-        return lines + ["**Skipped** in `--quick` (the study costs about a minute of CPU): `gripcore "
+        return lines + ["**Skipped** in `--quick` (at the default budget the study costs about 45 CPU seconds): `gripcore "
                         "reproduce` runs it. R3 above judges only the untuned preset gains." if quick else
                         "**Not run.** R3 above judges only the untuned preset gains.", ""]
     if s.skipped is not None:
