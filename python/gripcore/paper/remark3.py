@@ -218,12 +218,12 @@ def report_lines(s: Optional[Study], quick: bool = False) -> list[str]:
     return lines
 
 
-def summary_line(s: Optional[Study]) -> str:
+def summary_line(s: Optional[Study], quick: bool = False) -> str:
     """One line for the README's section."""
     if s is None or s.skipped is not None or not s.results:
         return ("The fair tuning study (PD, PID and the critic each tuned with an equal budget) was not run"
-                + (f": {s.skipped}" if s is not None and s.skipped else "") + "; R3 judges the untuned preset "
-                "gains only.")
+                + (f": {s.skipped}" if s is not None and s.skipped else " by `--quick`" if quick else "")
+                + "; R3 judges the untuned preset gains only.")
     b = s.budget
     return (f"Fair tuning study ({b.trials} trials x {b.seeds} seeds per controller, {b.test} held-out objects): "
             "Remark 3 " + "; ".join(f"{answer(r)[0]} at `{n}`" for n, r in s.results.items()) + ".")

@@ -320,7 +320,7 @@ def readme_section(rep: Report) -> str:
         lines += diagnosis.summary_lines(rep.diag) + [""]
     if rep.found is not None:
         lines += search.summary_lines(rep.found) + [""]
-    lines += [remark3.summary_line(rep.tuned), ""]
+    lines += [remark3.summary_line(rep.tuned, rep.quick), ""]
     lines += ["The report (`report.md`) has every number, the errata rows (E1-E12) with their runs, and the "
               "figures of the default reading and of the closest one.",
               "<!-- --8<-- [end:reproduces] -->", ""]
