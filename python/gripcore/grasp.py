@@ -45,7 +45,17 @@ def primitive_wrenches(points: np.ndarray, normals: np.ndarray, mu: float,
     ``centre`` scaled by ``rho``, the farthest contact's distance. ``(2 k, 3)``."""
     points = np.asarray(points, float).reshape(-1, 2)
     normals = np.asarray(normals, float).reshape(-1, 2)
-    r = points - np.asarray(centre, float)
+    centre = np.asarray(centre, float)
+    if isinstance(mu, bool) or not isinstance(mu, (int, float, np.integer, np.floating)) \
+            or not (np.isfinite(mu) and mu >= 0):
+        raise ValueError(f"mu must be a finite number >= 0, got {mu!r}")
+    if points.shape != normals.shape or centre.shape != (2,):
+        raise ValueError(f"points and normals must be (k, 2) alike and centre (2,), got "
+                         f"{points.shape}, {normals.shape}, {centre.shape}")
+    for name, a in (("points", points), ("normals", normals), ("centre", centre)):
+        if not np.isfinite(a).all():
+            raise ValueError(f"{name} must be finite, got {a.tolist()!r}")
+    r = points - centre
     rho = float(np.max(np.hypot(r[:, 0], r[:, 1]))) or 1.0
     out = []
     for p, n in zip(r, normals):
@@ -63,6 +73,10 @@ def epsilon(wrenches: np.ndarray, tol: float = 1e-12) -> float:
     in three dimensions, facet by facet: every plane through three of them that has all
     the others on one side is a facet."""
     w = np.asarray(wrenches, float)
+    if w.ndim != 2 or w.shape[1] != 3:
+        raise ValueError(f"wrenches must be (k, 3) planar wrenches (f_x, f_y, tau / rho), got shape {w.shape}")
+    if not np.isfinite(w).all():
+        raise ValueError("wrenches must be finite (a NaN has no hull: no quality to return)")
     best = np.inf
     facets = 0
     for i, j, k in combinations(range(len(w)), 3):
@@ -136,7 +150,8 @@ def grasp_metrics(res: Result) -> dict[str, Any]:
                                           if len(t) else np.full(3, np.nan))
     last = touching[-1] if len(t) else np.zeros(3, bool)
     eps = 0.0
-    if last.sum() >= 2:
+    if last.sum() >= 2 and np.isfinite(tip[-1][last]).all() and np.isfinite(normal[-1][last]).all() \
+            and np.isfinite(pose[-1, :2]).all():  # a diverged log has no final grasp
         w = primitive_wrenches(tip[-1][last], normal[-1][last], res.config.object.mu, pose[-1, :2])
         eps = epsilon(w)
     out["force_closure"] = bool(eps > 0.0)

@@ -56,6 +56,9 @@ __all__ = [
 
 DESIGNS = ("random", "lhs", "sobol")
 
+TAIL = 40.0
+"""How many sd from its mean a Normal's draw can land (the inverse CDF at 1e-300 is -37)."""
+
 
 def _bad(what: str, rule: str, value: Any) -> ConfigError:
     return config_error(f"{what} {rule}, got {value!r}", one_error(what, rule, value))
@@ -84,6 +87,15 @@ class Distribution:
         if relative and offset:
             raise _bad(type(self).__name__, "cannot be both relative and offset", True)
         self.per_axis, self.relative, self.offset = per_axis, relative, offset
+
+    def _numbers(self, what: str, vals: Sequence[Any]) -> None:
+        """A relative or offset draw multiplies or adds: its values must be real numbers."""
+        if not (self.relative or self.offset):
+            return
+        for v in vals:
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+                flag = "relative" if self.relative else "offset"
+                raise _bad(f"{type(self).__name__}.{what}", f"must be numbers when {flag}=True", v)
 
     def _key(self) -> tuple[Any, ...]:
         return (type(self).__name__, *(getattr(self, a) for a in self._args),
@@ -133,6 +145,8 @@ class Uniform(Distribution):
         lo, hi = _finite("Uniform", "lo", lo), _finite("Uniform", "hi", hi)
         if not lo < hi:
             raise _bad("Uniform.hi", f"must be > lo = {lo!r}", hi)
+        if not math.isfinite(hi - lo):
+            raise _bad("Uniform.hi", f"must be within the largest float of lo = {lo!r} (hi - lo finite)", hi)
         self.lo, self.hi = lo, hi
 
     def ppf(self, u: np.ndarray) -> list[Any]:
@@ -170,8 +184,10 @@ class Normal(Distribution):
         self.sd = _finite("Normal", "sd", sd)
         if not self.sd > 0:
             raise _bad("Normal.sd", "must be > 0", self.sd)
+        if not (math.isfinite(self.mu - TAIL * self.sd) and math.isfinite(self.mu + TAIL * self.sd)):
+            raise _bad("Normal.sd", f"must keep mu +- {TAIL:g} sd finite (a draw's reach)", self.sd)
         for what, v in (("lo", lo), ("hi", hi)):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or math.isnan(v):
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or math.isnan(v):
                 raise _bad(f"Normal.{what}", "must be a number", v)
         self.lo, self.hi = float(lo), float(hi)
         if not self.lo < self.hi:
@@ -203,6 +219,7 @@ class Choice(Distribution):
         self._flags(per_axis, relative, offset)
         if isinstance(values, (str, bytes)) or not isinstance(values, Sequence) or not values:
             raise _bad("Choice.values", "must be a non-empty list", values)
+        self._numbers("values", values)
         self.values = tuple(values)
 
     def ppf(self, u: np.ndarray) -> list[Any]:
@@ -220,6 +237,7 @@ class Fixed(Distribution):
 
     def __init__(self, value: Any, *, per_axis: bool = False, relative: bool = False, offset: bool = False) -> None:
         self._flags(per_axis, relative, offset)
+        self._numbers("value", [value])
         self.value = value
 
     def ppf(self, u: np.ndarray) -> list[Any]:
@@ -335,7 +353,10 @@ def parse(text: str) -> Distribution:
     kw = {"per_axis": flags["axis"], "relative": flags["rel"], "offset": flags["add"]}
     rule = "must be uniform:LO:HI, loguniform:LO:HI, normal:MU:SD[:LO:HI], choice:A,B or fixed:V"
     if kind == "choice" and len(args) == 1:
-        return Choice([_word(a) for a in args[0].split(",")], **kw)
+        words = [a.strip() for a in args[0].split(",")]
+        if not all(words):
+            raise _bad("sample", "choice:A,B,... must name no empty value", text)
+        return Choice([_word(a) for a in words], **kw)
     if kind == "fixed" and len(args) == 1:
         return Fixed(_word(args[0]), **kw)
     n_ok = {"uniform": (2,), "loguniform": (2,), "normal": (2, 4)}.get(kind, ())

@@ -22,6 +22,7 @@ from .._sources import coerce_config
 from ..config import Config
 from ..paper import presets
 from ..sample import Distribution, draw
+from ._checks import as_action, object_option, positive
 from ._spaces import N_OBS, Scales, reward, reward_one
 
 __all__ = ["BASES", "DAMAGE_DEPTH", "GraspEnv", "episode_config"]
@@ -113,14 +114,13 @@ class GraspEnv(gymnasium.Env):
         self.config, self.steps, self.period = prepare(config, base)
         self.base = base
         self.objects = objects
-        scale = (5.0 if base is not None else 50.0) if action_scale is None else float(action_scale)
-        if not (np.isfinite(scale) and scale > 0):
-            raise ValueError(f"action_scale must be a finite number > 0, got {action_scale!r}")
-        self.action_scale = scale
-        self.damage_depth = float(damage_depth)
+        default = 5.0 if base is not None else 50.0
+        self.action_scale = default if action_scale is None else positive("action_scale", action_scale)
+        self.damage_depth = positive("damage_depth", damage_depth)
         self.observation_space = spaces.Box(-np.inf, np.inf, (N_OBS,), np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
         self.episode: Config | None = None
+        self.ended: str | None = None
 
     def _observe(self) -> np.ndarray:
         sp = self.reference.setpoint(self.k * self.period)
@@ -130,7 +130,7 @@ class GraspEnv(gymnasium.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> Any:
         super().reset(seed=seed)
-        obj = (options or {}).get("object", self.objects)
+        obj = object_option(options, self.objects)
         cfg = episode_config(self.config, obj, self.np_random)
         self.episode = cfg
         self.scales = s = Scales.of(cfg)
@@ -144,18 +144,22 @@ class GraspEnv(gymnasium.Env):
         self.plant = _core.Plant(cfg)
         self.q, self.v, self.force = self.plant.reset()
         self.k = 0
+        self.ended = None
         return self._observe(), {"config": cfg, "t": 0.0}
 
     def step(self, action: Any) -> Any:
         if self.episode is None:
             raise RuntimeError("call reset() before step()")
+        if self.ended is not None:
+            raise RuntimeError(f"the episode has ended ({self.ended} at t = {self.k * self.period:g} s): "
+                               "call reset() before step()")
         a = action
         if not (type(a) is np.ndarray and a.dtype == np.float64 and a.shape == (6,)):
-            a = np.asarray(action, dtype=np.float64).reshape(6)
+            a = as_action(action, (6,))
         al = a.tolist()
         lo, hi = min(al), max(al)
-        if lo < -1.0 or hi > 1.0 or lo != lo or hi != hi:
-            a = np.clip(np.nan_to_num(a), -1.0, 1.0)
+        if not (-1.0 <= lo and hi <= 1.0):  # NaN fails too
+            a = as_action(a, (6,))
         zero = lo == 0.0 and hi == 0.0
         if self.controller is not None:
             z = friction = None
@@ -181,5 +185,8 @@ class GraspEnv(gymnasium.Env):
             r = reward_one(self._rs, q, f, self.q_d.tolist(), self.period)
             damaged = max(x - p for x, p in zip(q, self._points)) > self.damage_depth
         ended = diverged or damaged
+        truncated = (self.k >= self.steps) and not ended
+        if ended or truncated:
+            self.ended = "diverged" if diverged else "damaged" if damaged else "truncated"
         info = {"t": self.k * self.period, "tau": tau, "diverged": diverged, "damaged": damaged}
-        return obs, r, ended, (self.k >= self.steps) and not ended, info
+        return obs, r, ended, truncated, info

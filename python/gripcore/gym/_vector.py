@@ -20,6 +20,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from .. import _core
+from ._checks import as_action, object_option, positive
 from ._env import DAMAGE_DEPTH, episode_config, judge, prepare
 from ._spaces import N_OBS, Scales, stack
 
@@ -39,10 +40,9 @@ class GraspVectorEnv(gymnasium.vector.VectorEnv):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config, self.steps, self.period = prepare(config, base)
         self.num_envs, self.base, self.objects, self.threads = num_envs, base, objects, threads
-        scale = (5.0 if base is not None else 50.0) if action_scale is None else float(action_scale)
-        if not (np.isfinite(scale) and scale > 0):
-            raise ValueError(f"action_scale must be a finite number > 0, got {action_scale!r}")
-        self.action_scale, self.damage_depth = scale, float(damage_depth)
+        default = 5.0 if base is not None else 50.0
+        self.action_scale = default if action_scale is None else positive("action_scale", action_scale)
+        self.damage_depth = positive("damage_depth", damage_depth)
         self.single_observation_space = spaces.Box(-np.inf, np.inf, (N_OBS,), np.float64)
         self.single_action_space = spaces.Box(-1.0, 1.0, (6,), np.float64)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
@@ -51,7 +51,7 @@ class GraspVectorEnv(gymnasium.vector.VectorEnv):
 
     def reset(self, *, seed: Any = None, options: dict[str, Any] | None = None) -> Any:
         super().reset(seed=seed)
-        obj = (options or {}).get("object", self.objects)
+        obj = object_option(options, self.objects)
         cfgs = [episode_config(self.config, obj, self.np_random) for _ in range(self.num_envs)]
         if self.base is None:  # the torque is the action alone: a law of zero gains
             cfgs = [c.replace_many({"controller.kind": "pd", "controller.Kv": 0.0,
@@ -73,9 +73,7 @@ class GraspVectorEnv(gymnasium.vector.VectorEnv):
     def step(self, actions: Any) -> Any:
         if not self.episodes:
             raise RuntimeError("call reset() before step()")
-        a = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 6)
-        if not (a.min() >= -1.0 and a.max() <= 1.0):
-            a = np.clip(np.nan_to_num(a), -1.0, 1.0)
+        a = as_action(actions, (self.num_envs, 6))
         # Every loop steps in the one call; those whose episode ended at the last step
         # are then reset, and this step's outcome for them is that reset.
         raw = self.loops.step(a, self.action_scale)

@@ -176,6 +176,14 @@ def compare_tuned(
     import pandas as pd
 
     base = coerce_config(cfg)
+    for what, n in (("trials", trials), ("train", train), ("test", test), ("seeds", seeds)):
+        if isinstance(n, (bool, float)) or (isinstance(n, int) and n < 1):
+            raise ValueError(f"{what} must be a positive integer, got {n!r}")
+    if isinstance(seeds, str) or not isinstance(seeds, (int, Sequence)):
+        raise ValueError(f"seeds must be a positive integer or a list of seeds >= 0, got {seeds!r}")
+    if not isinstance(seeds, int) and any(
+            isinstance(s, bool) or not isinstance(s, int) or s < 0 for s in seeds):
+        raise ValueError(f"seeds must be integers >= 0, got {seeds!r}")
     seeds = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
     if not seeds or test_seed in seeds:
         raise ValueError(f"seeds must be non-empty and not include test_seed={test_seed}")

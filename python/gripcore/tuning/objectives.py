@@ -73,13 +73,22 @@ OBJECTIVES: dict[str, Callable[[Mapping[str, Any], Any], float]] = {
 """Objective name -> cost of a run from its metrics dict and its Config."""
 
 
+def _number(name: str, value: Any) -> float:
+    """A callable objective's value as a float: a TypeError unless it is a real number
+    (NaN and inf are numbers: they fail the trial)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        if not (isinstance(value, np.ndarray) and value.shape == () and value.dtype.kind in "iuf"):
+            raise TypeError(f"objective {name}(result) must return a real number, got {value!r:.80}")
+    return float(value)
+
+
 def resolve_objective(objective: Objective) -> tuple[str, Callable[[dict[str, Any], Any], float], bool]:
     """``(name, cost(record, cfg), needs_result)`` for an objective: a built-in name, any
     metric's name, or a callable of a Result."""
     if callable(objective):
         fn = objective
         name = getattr(fn, "__name__", "objective")
-        return name, (lambda rec, cfg: float(fn(rec["result"]))), True
+        return name, (lambda rec, cfg: _number(name, fn(rec["result"]))), True
     if not isinstance(objective, str):
         raise TypeError(f"objective must be a name or a callable, got {objective!r}")
     if objective in OBJECTIVES:

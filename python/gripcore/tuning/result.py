@@ -45,7 +45,20 @@ class TuneResult:
     def best_params(self) -> dict[str, Any]:
         """The best trial's values of the space's fields (Fixed ones included)."""
         fixed = {f: d.value for f, d in self.space.items() if isinstance(d, Fixed)}
-        return {**fixed, **self.study.best_trial.params}
+        return {**fixed, **self._best().params}
+
+    def _best(self) -> Any:
+        """The best trial, or a ValueError saying why there is none (every trial failed)."""
+        from optuna.trial import TrialState
+
+        trials = self.study.get_trials(deepcopy=False)
+        if not any(t.state == TrialState.COMPLETE for t in trials):
+            why = next((t.user_attrs["failed"] for t in trials if "failed" in t.user_attrs), None)
+            raise ValueError(
+                f"study {self.study.study_name!r} has no completed trial: all {len(trials)} "
+                f"failed" + (f" (the first: {why})" if why else "")
+            )
+        return self.study.best_trial
 
     @property
     def best_config(self) -> Config:
@@ -55,7 +68,7 @@ class TuneResult:
     @property
     def best_value(self) -> float:
         """The best trial's value (lower is better)."""
-        return float(self.study.best_value)
+        return float(self._best().value)
 
     @property
     def baseline_value(self) -> float:

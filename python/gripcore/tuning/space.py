@@ -94,6 +94,9 @@ def resolve_space(cfg: Config, space: Any) -> dict[str, Distribution]:
         if d.relative or d.offset or d.per_axis:
             rule = "must be a plain distribution in a tuning space (no per_axis, relative, offset)"
             raise config_error(f"space[{f!r}] {rule}", one_error(f, rule))
+        if isinstance(d, Normal) and not (np.isfinite(d.lo) and np.isfinite(d.hi)):
+            rule = "a Normal in a tuning space needs finite lo and hi"
+            raise config_error(f"space[{f!r}]: {rule}", one_error(f, rule))
     return checked
 
 

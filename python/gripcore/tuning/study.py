@@ -18,6 +18,7 @@ from .objects import object_set
 from .result import TuneResult
 from .scoring import score
 from .space import resolve_space, suggest
+from .storage import open_study
 
 __all__ = ["optuna_module", "tune"]
 
@@ -130,8 +131,7 @@ def tune(
     key = _fingerprint(base, dist, name, objs, how)
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(storage=storage, study_name=study_name, direction="minimize",
-                                load_if_exists=True)
+    study = open_study(optuna, storage, study_name)
     stored = study.user_attrs.get("gripcore_fingerprint")
     if stored is not None and stored != key:
         raise ValueError(
