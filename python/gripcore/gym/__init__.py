@@ -15,11 +15,13 @@ Spaces (:mod:`gripcore.gym._spaces` has the scales and the reward's formula):
   the largest ``lambda_d`` (forces);
 - action: ``[-1, 1]^6``, times ``action_scale`` N: a residual torque on the ``base``
   law's (``"pd"``, ``"critic"``, ``"pid"``, ``"exact"``) or, with ``base=None``, the torque;
+  finite values beyond the box are clipped, NaN, inf or a wrong size is a ValueError;
 - reward: ``-dt`` times the tracking error over the settling band, the force error over
   ``lambda_d`` and the penetration over the band (the paper's claims as running costs);
 - ``terminated`` when the state diverges or a finger is ``damage_depth`` (10 mm) inside
   the object; ``truncated`` at ``sim.t_end``. An episode is ``t_end * control_rate`` steps
-  of one control period each; ``info["config"]`` (from ``reset``) is the episode's config:
+  of one control period each (a ``step`` after the episode ended is a RuntimeError until
+  ``reset``); ``info["config"]`` (from ``reset``) is the episode's config:
   with a zero residual the episode is ``gripcore.simulate`` of it in sampled mode, bit for
   bit.
 """
