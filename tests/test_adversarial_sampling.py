@@ -80,3 +80,21 @@ def test_cli_sample_with_an_overflowing_span_is_a_clean_error(capsys):
                "--sample", "contact.ks=uniform:-1e308:1e308", "--no-progress"])
     err = capsys.readouterr().err
     assert rc != 0 and "Uniform.hi" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("design", ["lhs", "sobol"])
+def test_a_design_without_a_sample_is_refused(design):
+    # Before: accepted and ignored (the runs were plain seeds), as if the design held.
+    with pytest.raises(ConfigError, match=r"design spreads sampled draws: it needs sample="):
+        gripcore.sweep(BASE, runs=2, design=design, progress=False)
+    with pytest.raises(ConfigError, match="design must be one of"):
+        gripcore.sweep(BASE, runs=2, design="grid", progress=False)
+
+
+def test_cli_design_without_a_sample_is_one_line(capsys):
+    from gripcore.cli import main
+
+    rc = main(["sweep", "paper_case2", "--set", "sim.t_end=0.01", "--runs", "2",
+               "--design", "sobol", "--no-progress"])
+    err = capsys.readouterr().err
+    assert rc != 0 and "needs sample=" in err and "Traceback" not in err

@@ -12,7 +12,7 @@ from .. import _core
 from ..errors import ConfigError, GripcoreWarning, config_error, in_context, one_error
 from .executors import resolve_executor, run_all
 from .frames import field_shapes, frame, pandas_module
-from ..sample import check_spec
+from ..sample import DESIGNS, check_spec
 from .grid import build_points, draw_seeds, grid_values, listed
 from .sampling import sampled_rows, warn_nothing_random
 from .output import RowWriter
@@ -116,6 +116,10 @@ def sweep(
         both = [f for f in spec if f in fields or f == "sim.seed"]
         if both:
             raise ValueError(f"{both[0]} is both swept and sampled: drop it from one of them")
+    if design not in DESIGNS or (design != "random" and spec is None):
+        rule = (f"must be one of {', '.join(map(repr, DESIGNS))}" if design not in DESIGNS
+                else "spreads sampled draws: it needs sample={...}")
+        raise config_error(f"design {rule}, got {design!r}", one_error("design", rule, design))
     if (seed is not None or spec is not None) and runs is None:
         runs = 1
     if runs is not None:
