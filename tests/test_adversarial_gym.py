@@ -124,3 +124,16 @@ def test_vector_env_refuses_bad_actions_by_name():
     twin.reset(seed=0)
     np.testing.assert_array_equal(v.step(np.full((2, 6), -1e300))[0],
                                   twin.step(-np.ones((2, 6)))[0])
+
+
+@pytest.mark.parametrize("objects, error, words", [
+    (5, TypeError, "objects must be a sample spec or a dict of overrides"),
+    ({"contact.nope": 1.0}, gripcore.ConfigError, "contact.nope"),
+    ({"contact.ks": "uniform:1"}, gripcore.ConfigError, "contact.ks"),
+])
+def test_constructor_objects_are_checked_before_any_reset(objects, error, words):
+    # Before: accepted, then refused at reset() as "options['object']".
+    with pytest.raises(error, match=words):
+        ggym.GraspEnv(config=CFG, objects=objects)
+    with pytest.raises(error, match=words):
+        ggym.GraspVectorEnv(2, config=CFG, objects=objects)

@@ -146,3 +146,25 @@ def test_cli_every_trial_failed_is_a_clean_error(tmp_path, capsys):
                "1", "--no-progress", "--quiet"])
     err = capsys.readouterr().err
     assert rc != 0 and "no completed trial" in err and "Record does not exist" not in err
+
+
+@pytest.mark.parametrize("kw, rule", [
+    ({"seed": -1}, "seed must be an integer >= 0"),
+    ({"seed": 1.5}, "seed must be an integer >= 0"),
+    ({"batch": 2.5}, "batch must be a positive integer"),
+    ({"batch": "a"}, "batch must be a positive integer"),
+    ({"trials": 0}, "trials must be a positive integer"),
+    ({"trials": -5}, "trials must be a positive integer"),
+])
+def test_tune_counts_and_seed_are_checked(kw, rule):
+    # Before: numpy's "expected non-negative integer", and batch=2.5 silently 2.
+    args = {"trials": 1, **kw}
+    with pytest.raises(ValueError, match=rule):
+        quiet(tune, CFG, SPACE, "tracking", progress=False, **args)
+
+
+@pytest.mark.parametrize("space", [{}, []])
+def test_an_empty_space_is_refused(space):
+    # Before: a study of identical trials, each the baseline.
+    with pytest.raises(ValueError, match="space must name at least one field"):
+        quiet(tune, CFG, space, "tracking", trials=1, progress=False)

@@ -9,7 +9,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-__all__ = ["as_action", "object_option", "positive"]
+__all__ = ["as_action", "check_objects", "object_option", "positive"]
 
 
 def as_action(action: Any, shape: tuple[int, ...]) -> np.ndarray:
@@ -33,6 +33,21 @@ def object_option(options: Any, default: Any) -> Any:
     if not isinstance(options, Mapping):
         raise TypeError(f"reset(options=...) must be a dict (such as {{'object': spec}}) or None, got {options!r}")
     return options.get("object", default)
+
+
+def check_objects(cfg: Any, objects: Any) -> None:
+    """The constructor's ``objects``: None, a sample spec (checked against ``cfg``) or a
+    dict of overrides (applied to ``cfg`` once, to validate them), before any reset."""
+    if objects is None:
+        return
+    if not isinstance(objects, Mapping):
+        raise TypeError(f"objects must be a sample spec or a dict of overrides, got {objects!r}")
+    from ..sample import Distribution, check_spec
+
+    if any(isinstance(v, (Distribution, str)) for v in objects.values()):
+        check_spec(objects, cfg)
+    else:
+        cfg.replace_many(objects)
 
 
 def positive(name: str, value: Any) -> float:

@@ -22,7 +22,7 @@ from .._sources import coerce_config
 from ..config import Config
 from ..paper import presets
 from ..sample import Distribution, draw
-from ._checks import as_action, object_option, positive
+from ._checks import as_action, check_objects, object_option, positive
 from ._spaces import N_OBS, Scales, reward, reward_one
 
 __all__ = ["BASES", "DAMAGE_DEPTH", "GraspEnv", "episode_config"]
@@ -114,6 +114,7 @@ class GraspEnv(gymnasium.Env):
         self.config, self.steps, self.period = prepare(config, base)
         self.base = base
         self.objects = objects
+        check_objects(self.config, objects)
         default = 5.0 if base is not None else 50.0
         self.action_scale = default if action_scale is None else positive("action_scale", action_scale)
         self.damage_depth = positive("damage_depth", damage_depth)

@@ -20,7 +20,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from .. import _core
-from ._checks import as_action, object_option, positive
+from ._checks import as_action, check_objects, object_option, positive
 from ._env import DAMAGE_DEPTH, episode_config, judge, prepare
 from ._spaces import N_OBS, Scales, stack
 
@@ -40,6 +40,7 @@ class GraspVectorEnv(gymnasium.vector.VectorEnv):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config, self.steps, self.period = prepare(config, base)
         self.num_envs, self.base, self.objects, self.threads = num_envs, base, objects, threads
+        check_objects(self.config, objects)
         default = 5.0 if base is not None else 50.0
         self.action_scale = default if action_scale is None else positive("action_scale", action_scale)
         self.damage_depth = positive("damage_depth", damage_depth)

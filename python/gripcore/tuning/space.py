@@ -85,6 +85,8 @@ def resolve_space(cfg: Config, space: Any) -> dict[str, Distribution]:
         return default_space(cfg)
     if isinstance(space, str) or not isinstance(space, (Mapping, Sequence)):
         raise TypeError(f"space must be a dict of field -> distribution or a list of fields, got {space!r}")
+    if not space:
+        raise ValueError("space must name at least one field to tune, got an empty one")
     items = space.items() if isinstance(space, Mapping) else ((f, None) for f in space)
     out: dict[str, Any] = {}
     for f, d in items:

@@ -121,11 +121,12 @@ def tune(
     dist = resolve_space(base, space)
     name, fn, needs_result = resolve_objective(objective)
     how = check_aggregate(aggregate)
-    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
-        raise ValueError(f"trials must be a positive integer, got {trials!r}")
+    for what, n, low in (("trials", trials, 1), ("batch", 8 if batch is None else batch, 1),
+                         ("seed", seed, 0)):
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < low:
+            kind = "a positive integer" if low else "an integer >= 0"
+            raise ValueError(f"{what} must be {kind}, got {n!r}")
     size = 8 if batch is None else int(batch)
-    if size < 1:
-        raise ValueError(f"batch must be >= 1, got {batch!r}")
     objs = object_set(base, objects, n_objects, seed)
     pool = resolve_executor(executor)
     key = _fingerprint(base, dist, name, objs, how)
