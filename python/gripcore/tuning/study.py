@@ -18,6 +18,7 @@ from .objects import object_set
 from .result import TuneResult
 from .scoring import score
 from .space import resolve_space, suggest
+from .storage import open_study
 
 __all__ = ["optuna_module", "tune"]
 
@@ -120,18 +121,18 @@ def tune(
     dist = resolve_space(base, space)
     name, fn, needs_result = resolve_objective(objective)
     how = check_aggregate(aggregate)
-    if isinstance(trials, bool) or not isinstance(trials, (int, np.integer)) or trials < 1:
-        raise ValueError(f"trials must be a positive integer, got {trials!r}")
+    for what, n, low in (("trials", trials, 1), ("batch", 8 if batch is None else batch, 1),
+                         ("seed", seed, 0)):
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < low:
+            kind = "a positive integer" if low else "an integer >= 0"
+            raise ValueError(f"{what} must be {kind}, got {n!r}")
     size = 8 if batch is None else int(batch)
-    if size < 1:
-        raise ValueError(f"batch must be >= 1, got {batch!r}")
     objs = object_set(base, objects, n_objects, seed)
     pool = resolve_executor(executor)
     key = _fingerprint(base, dist, name, objs, how)
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(storage=storage, study_name=study_name, direction="minimize",
-                                load_if_exists=True)
+    study = open_study(optuna, storage, study_name)
     stored = study.user_attrs.get("gripcore_fingerprint")
     if stored is not None and stored != key:
         raise ValueError(
