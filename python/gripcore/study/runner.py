@@ -163,9 +163,12 @@ def sweep(
     def part(recs: Sequence[dict[str, Any]], idx: Sequence[int]) -> Any:
         return frame(points, fields, runs, seeds, recs, rows=idx, shapes=shapes, samples=samples)
 
+    streamed = [False] * len(rows)  # which finished rows the writer has
+
     def on_done(s: int, recs: list[dict[str, Any]]) -> None:
         if writer is not None:
             writer.add(part(recs, rows[s : s + len(recs)]))
+            streamed[s : s + len(recs)] = [True] * len(recs)
 
     try:
         done = run_all(
@@ -181,6 +184,11 @@ def sweep(
         )
         if writer is not None:
             try:
+                # A batch whose records were in when the stop came, but not yet streamed,
+                # is kept too: the file holds every row the exception carries.
+                late = [i for i, rec in enumerate(records) if rec is not None and not streamed[i]]
+                if late:
+                    writer.add(part([records[i] for i in late], [rows[i] for i in late]))
                 writer.abort()
             except Exception as again:  # the disk still full: the first error is the one
                 note = getattr(e, "add_note", None)
